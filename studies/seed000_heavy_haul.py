@@ -246,7 +246,8 @@ def sweep(name: str, speeds_kmh: list, disturbances: list, radius=RADIUS, cant=C
     pts = []
     for i, v in enumerate(ds["speed"].values):
         for j, dist in enumerate(ds["disturbance"].values):
-            pts.append({"speed_m_s": float(v), "disturbance": float(dist),
+            pts.append({"speed_m_s": float(v),
+                        "disturbance": dist if isinstance(dist, str) else float(dist),
                         "regime": str(ds["regime"].values[i, j]),
                         "status": str(ds["status"].values[i, j]),
                         "peak_to_peak_m": float(ds["peak_to_peak_lateral"].values[i, j]),
@@ -439,6 +440,13 @@ SADDLE_SPEEDS_MORE = [75.0]
 #: against the other (each speed costs 3-10 minutes of one core)
 SADDLE_SPEEDS_CYCLE = [69.0, 70.0, 72.0]
 SADDLE_PHASES_CYCLE = 2
+#: the sweep with a start on the segment from the curving equilibrium to the stable cycle
+#: (``toward-cycle:0.5``, railhunt.stability.bifurcation.parse_disturbance) beside the 12 mm
+#: offset (about the centred state; at 70 km/h it ends on the large cycle, the fold sweeps'
+#: 8 mm decays), at speeds about the fold [km/h]: a one-off scan at 70 km/h found the smaller cycle
+#: from 0.4 to 0.6 of the way (docs/heavy-haul.md); each start costs 1-4 minutes of one core
+#: (the stable cycle carried down from up to 17 % faster)
+TOWARD_SPEEDS, TOWARD_DISTURBANCES = [68.0, 70.0, 72.0], [0.012, "toward-cycle:0.5"]
 
 
 class _Unknown(dict):
@@ -502,6 +510,10 @@ def run_study(st, quick: bool) -> dict:
         res["saddle_cycle"] = st.case("saddle curve empty toward cycle", saddle, inputs=_pre(EMPTY),
                                       name=EMPTY, speeds_kmh=SADDLE_SPEEDS_CYCLE, toward="cycle",
                                       phases=SADDLE_PHASES_CYCLE)
+    if not quick:
+        res["sweep_toward"] = st.case("sweep curve empty toward cycle", sweep, inputs=_pre(EMPTY),
+                                      name=EMPTY, speeds_kmh=TOWARD_SPEEDS,
+                                      disturbances=TOWARD_DISTURBANCES)
     res["route"] = st.case("route empty", route_run, inputs=_pre(EMPTY), name=EMPTY, speed_kmh=85.0, curve_m=300.0)
     vn = _kmh(res["srm"][EMPTY]["V_n_m_s"])
     if math.isfinite(vn):
@@ -632,9 +644,10 @@ def rows(st, res) -> None:
                source=f"{src}, Figs. 12-13 (read as two coexisting attractors)",
                reason="a count", method="runs clustered by amplitude and offset "
                "(railhunt.stability.sweep.attractor_branches)",
-               expect_difference="the paper's 'two stable limit cycles relative to the centreline' "
-               "read as the two extremes of one cycle about the offset equilibrium (the rings "
-               "above) need not be two attractors; see docs/heavy-haul.md")
+               expect_difference="every start of this sweep is an offset about the centred "
+               "state: each ends on the rest state or on the large cycle; the smaller cycle's "
+               "basin lies between the two (the sweep with a start toward the stable cycle, "
+               "below, finds both; docs/heavy-haul.md)")
     regimes = sorted({p["regime"] for p in sw["points"]})
     st.value("sweep: regimes seen", ", ".join(regimes), note="stick-slip of the wedges does not "
              "appear as a regime of its own (slip-only friction)")
@@ -645,6 +658,8 @@ def rows(st, res) -> None:
         saddle_cycle_rows(st, res)
     if "saddle" in res or "saddle_cycle" in res:
         coexisting_cycle_rows(st, res)
+    if "sweep_toward" in res:
+        toward_sweep_rows(st, res)
 
     for key, label in (("route", "85 km/h (the paper's speed)"), ("route_ratio", "1.11 V_n")):
         if key not in res:
@@ -759,6 +774,51 @@ def coexisting_cycle_rows(st, res) -> None:
         st.compare(f"large ring: the stable cycle beside it at {v:g} km/h", b * 1e3,
                    PAPER["large_ring_mm"], rel=TOL_RING, unit="mm", source=src,
                    method="half peak-to-peak of the wheelset that moves most",
+                   reason=f"the rings' tolerance (TOL_RING {TOL_RING:g})",
+                   expect_difference="below the paper's large ring (docs/heavy-haul.md)")
+
+
+def toward_sweep_rows(st, res) -> None:
+    """The sweep with a start half-way from the curving equilibrium to the stable cycle beside
+    the 8 mm offset: both rings as separate branches of one sweep (issue 15: "found as separate
+    branches by the sweep with several disturbances")."""
+    sw = _nan_tree(res["sweep_toward"])
+    src = f"{SRC}, Figs. 12-14 ('two stable limit cycles')"
+    how = ("15 s runs continued until settled (up to 60 s) from " + " and ".join(
+        f"{d * 1e3:g} mm" if isinstance(d, float) else d for d in TOWARD_DISTURBANCES)
+        + " (railhunt.stability.sweep.attractor_branches)")
+    per_speed: dict = {}
+    for b in sw["branches"]:
+        for v, a in zip(b["speed_m_s"], b["peak_to_peak_m"]):
+            per_speed.setdefault(round(v / KMH, 3), []).append(0.5 * a)
+    for p in sw["points"]:
+        v = p["speed_m_s"] / KMH
+        d = p["disturbance"]
+        label = f"{d * 1e3:g} mm" if isinstance(d, float) else d
+        amp = 0.5 * p["peak_to_peak_m"] * 1e3
+        st.value(f"sweep toward the cycle, {v:g} km/h from {label}",
+                 amp if p["status"] == "ok" else p["status"], unit="mm" if p["status"] == "ok" else "",
+                 method="half peak-to-peak of the wheelset that moves most, last piece",
+                 note=f"{p['regime']}" + (f", {p['frequency_hz']:.2f} Hz"
+                                          if math.isfinite(_nan(p["frequency_hz"])) else ""))
+    most = max((len(a) for a in per_speed.values()), default=0)
+    st.compare("sweep with a start toward the stable cycle: most coexisting settled cycles at one "
+               "speed", most, 2, abs=0.0, source=src, reason="a count", method=how + "; " + "; ".join(
+                   f"{v:g} km/h: " + ", ".join(f"{a * 1e3:.2f}" for a in sorted(amps, reverse=True))
+                   + " mm" for v, amps in sorted(per_speed.items())),
+               expect_difference=None if most >= 2 else
+               "the start half-way to the stable cycle ended on the rest state or on that cycle")
+    two = {v: sorted(a) for v, a in per_speed.items() if len(a) >= 2}
+    if two:
+        v = min(two)
+        st.compare(f"small ring from the sweep at {v:g} km/h", two[v][0] * 1e3,
+                   PAPER["small_ring_mm"], rel=TOL_RING, unit="mm", source=src, method=how,
+                   reason=f"the rings' tolerance (TOL_RING {TOL_RING:g})",
+                   expect_difference="the bisection's smaller cycle, found again by the sweep: "
+                   "below the paper's small ring with the composite's substitute parameters "
+                   "(docs/heavy-haul.md)")
+        st.compare(f"large ring from the sweep at {v:g} km/h", two[v][-1] * 1e3,
+                   PAPER["large_ring_mm"], rel=TOL_RING, unit="mm", source=src, method=how,
                    reason=f"the rings' tolerance (TOL_RING {TOL_RING:g})",
                    expect_difference="below the paper's large ring (docs/heavy-haul.md)")
 
@@ -927,6 +987,13 @@ def fold_rows(st, res) -> None:
                  method="sweep, 15 s runs continued until settled (up to 60 s)",
                  note=f"lowest speed with a settled cycle in {speeds[0]}-{top} km/h: "
                  f"{_kmh(sw['V_n_sweep_m_s']):.0f} km/h; {len(sw['points'])} runs, {sw['wall_s']:.0f} s")
+        at_top = sorted((0.5 * a for b in sw["branches"] for v, a in zip(b["speed_m_s"], b["peak_to_peak_m"])
+                         if round(v / KMH) == top), reverse=True)
+        st.value(f"empty, wedge element: coexisting settled cycles at {top} km/h from offsets "
+                 f"{offs} mm, smoothing {q}", len(at_top),
+                 method="runs clustered by amplitude and offset (attractor_branches)",
+                 note="half peak-to-peak " + (", ".join(f"{a * 1e3:.2f}" for a in at_top) + " mm"
+                                              if at_top else "none"))
         if fs != 1.0:
             st.compare(f"empty, wedge element: lowest speed with a settled cycle (sweep), smoothing {q}",
                        _kmh(sw["V_n_sweep_m_s"]), _kmh(ref["V_n_sweep_m_s"]), abs=float(step),

@@ -446,3 +446,79 @@ def test_diagram_branches_keep_saddles_and_third_cycles_apart():
     third = saddle_branch_dict(res, "stable cycle between (bisection)", status="attractor")
     assert third["speed_m_s"] == [19.5] and third["amplitude_m"] == [0.0044]
     assert third["stable"] == [True] and third["carried_by"] == [["wheelset1"]]
+
+
+# --- the sweep's start on the segment toward the stable cycle (toward-cycle:S) ----------------
+
+
+def test_sweep_toward_the_cycle_reaches_it_where_every_offset_decays(cooperrider, continued):
+    """At 53.2 m/s (above the fold, below V_c) the 8 mm offset decays, while the start 0.9 of
+    the way from rest to the stable cycle ends on that cycle and the start 0.05 of the way decays;
+    at 52.3 m/s, below the fold, there is no stable cycle to start toward: status "no-cycle", no
+    run, a warning, and no failure. So the sweep's V_n bracket (52.3, 53.2) holds the fold of the
+    continued branch, which the offsets alone miss (no cycle at either speed). About 2 s warm."""
+    from railhunt.stability.bifurcation import bifurcation_diagram
+    from railhunt.stability.edge_tracking import segment_start
+
+    dists = [0.008, "toward-cycle:0.9", "toward-cycle:0.05"]
+    d = bifurcation_diagram(cooperrider, [52.3, 53.2], method="sweep", disturbances=dists,
+                            duration=20.0, discard=15.0)
+    ds = d.data
+    reg = {(round(float(v), 2), str(k)): str(ds["regime"].sel(speed=v, disturbance=k).values)
+           for v in ds["speed"].values for k in ds["disturbance"].values}
+    assert reg[(53.2, "8mm")] == "stationary" and reg[(53.2, "toward-cycle:0.05")] == "stationary"
+    assert reg[(53.2, "toward-cycle:0.9")] == "periodic"
+    assert reg[(52.3, "toward-cycle:0.9")] == reg[(52.3, "toward-cycle:0.05")] == "no-cycle"
+    out = d.to_json()
+    assert out["derailed_cases"] == [] and len(out["not_run_cases"]) == 2
+    assert all("fold" in c["message"] for c in out["not_run_cases"])
+    assert any("not run" in w for w in out["warnings"])
+    assert d.status == "ok" and out["nonlinear_critical_speed_bracket_m_s"] == [52.3, 53.2]
+    v, a, _ = continued
+    # the lowest continued unstable orbit lies just above the fold (52.59 m/s)
+    assert 52.3 < float(v.min()) < 53.2
+    # the run ends on the cycle it started toward: the same amplitude as segment_start's
+    # stable-cycle run (measured 9.674 against 9.674 mm; 1 %: two 20 s windows of one cycle)
+    x0, info = segment_start(cooperrider.copy().set_speed(53.2), 0.9, settle=20.0)
+    assert info["found_at_m_s"] > 53.2 and x0.shape == (cooperrider.layout.size,)
+    amp = d.branches[0]["amplitude_m"][d.branches[0]["speed_m_s"].index(53.2)]
+    assert amp == pytest.approx(info["cycle_amplitude_m"], rel=0.01)
+    # and lies above the saddle at that speed (the continued unstable branch, interpolated)
+    assert amp > float(np.interp(53.2, v, a))
+
+
+def test_segment_start_bad_fraction(cooperrider):
+    from railhunt.errors import InputError
+    from railhunt.stability.edge_tracking import segment_start
+
+    with pytest.raises(InputError) as exc:
+        segment_start(cooperrider, 1.0)
+    assert exc.value.field == "fraction"
+
+
+@pytest.mark.parametrize("extra, field", [
+    (["--disturbances", "8mm,toward-cycle:2"], "--disturbances"),
+    (["--disturbances", "toward-cycle:0.5", "--irregularity", "half-sine:6mm:20m@50m"],
+     "--disturbances"),
+])
+def test_cli_toward_cycle_bad_input(capsys, extra, field):
+    from railhunt.cli import main
+
+    assert main(["bifurcation", "cooperrider", "--speeds", "53m/s:54m/s:0.5m/s"] + extra) == 2
+    cap = capsys.readouterr()
+    assert cap.out == "" and len(cap.err.strip().splitlines()) == 1 and field in cap.err
+
+
+def test_cli_sweep_toward_cycle_json(capsys):
+    import json
+
+    from railhunt.cli import main
+
+    assert main(["bifurcation", "cooperrider", "--speeds", "53.2m/s:53.2m/s:1m/s",
+                 "--disturbances", "8mm,toward-cycle:0.9", "--duration", "20s", "--discard",
+                 "15s", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    # the offset decays, the start toward the cycle ends on it (as the test above)
+    assert out["nonlinear_critical_speed_upper_bound_m_s"] == pytest.approx(53.2)
+    assert [b["speed_m_s"] for b in out["branches"]] == [[53.2]]
+    assert out["branches"][0]["amplitude_m"][0] == pytest.approx(9.67e-3, rel=0.01)

@@ -103,3 +103,23 @@ def test_wedge_cycle_and_rest_do_not_depend_on_the_friction_smoothing(study):
     cyc = [_half_p2p(study, 72.0, 30.0, fs) for fs in (1.0 / 3.0, 1.0)]
     assert min(cyc) > 3e-3, cyc
     assert max(cyc) <= 1.10 * min(cyc), cyc
+
+
+@pytest.mark.slow
+def test_sweep_finds_two_coexisting_stable_cycles_on_the_curve(study):
+    # seed 000, Figs. 12-14: two stable limit cycles coexist on the curve. railhunt's empty
+    # wagon at 70 km/h on R 600 m / 55 mm (2026-12-18, docs/heavy-haul.md): the 12 mm offset
+    # about the centred state ends on the large cycle (8.29 mm half peak-to-peak on the wheelset
+    # that moves most, the fold sweep at the presets' smoothing; 8 mm decays there), the start
+    # half-way from the curving equilibrium to that cycle on a smaller one (4.4 mm, every
+    # wheelset moving); a one-off scan found the smaller cycle from 0.4 to 0.6 of the way, so
+    # 0.5 lies in its basin with a margin of 0.1 either side. About 5 minutes on this machine.
+    r = study.sweep(study.EMPTY, [70.0], [0.012, "toward-cycle:0.5"])
+    amps = sorted(0.5 * b["peak_to_peak_m"][0] for b in r["branches"])
+    assert len(amps) == 2, r["points"]
+    # the two are distinct attractors (attractor_branches keeps them apart: their amplitudes
+    # differ by far more than its 10 % tolerance); bounds of +-20-40 % about the measured
+    # 4.4 and 8.29 mm: another processor's round-off moves a dry-friction cycle little, but the
+    # check is that there are two, not their sizes
+    assert amps[1] > 1.4 * amps[0]
+    assert 3e-3 < amps[0] < 6e-3 and 7e-3 < amps[1] < 10e-3

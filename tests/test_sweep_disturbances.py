@@ -31,6 +31,17 @@ def test_parse_disturbance_kinds():
         parse_disturbance("half-sine:6mm")  # the irregularity parser names what is missing
 
 
+def test_parse_toward_cycle_disturbance():
+    assert parse_disturbance("toward-cycle") == ("toward-cycle", 0.5)
+    assert parse_disturbance(" Toward-Cycle:0.25 ") == ("toward-cycle", 0.25)
+    assert disturbance_keys([0.008, "toward-cycle:0.9"]) == ["8mm", "toward-cycle:0.9"]
+    for bad in ("toward-cycle:0", "toward-cycle:1", "toward-cycle:1.5", "toward-cycle:x",
+                "toward-cycle0.5", "toward-cycle:"):
+        with pytest.raises(InputError) as exc:
+            parse_disturbance(bad)
+        assert exc.value.field == "disturbances" and "0 < S < 1" in exc.value.allowed
+
+
 def test_half_sine_irregularity_excites_the_hunting_cycle():
     m = assemble("cooperrider")
     d = bifurcation_diagram(m, [56.0], disturbances=["0mm", "8mm", "half-sine:6mm:20m@30m"],

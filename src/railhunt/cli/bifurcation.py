@@ -38,7 +38,8 @@ def run_bifurcation(vehicle, speeds, method="sweep", disturbances="auto", durati
     equilibrium to the stable cycle, carried down in speed).
     """
     from ..model.assemble import assemble
-    from ..stability.bifurcation import BIFURCATION_METHODS, bifurcation_diagram, disturbance_keys
+    from ..stability.bifurcation import (BIFURCATION_METHODS, bifurcation_diagram,
+                                         check_disturbances, disturbance_keys)
     from ..stability.model_flow import FLOQUET_METHODS
     from ..stability.settings import ContinuationSettings
 
@@ -87,6 +88,9 @@ def run_bifurcation(vehicle, speeds, method="sweep", disturbances="auto", durati
         from ..stability.bifurcation import default_disturbances
 
         dist = disturbance_keys(default_disturbances(model))
+    if method == "sweep":
+        with as_option("--disturbances", "disturbances", "disturbance"):
+            check_disturbances(model, dist)
     partial_result(vehicle=model.vehicle.name)
     warnings = steady_curve_warnings(track)
     if method == "sweep":
@@ -230,7 +234,10 @@ def register(app: typer.Typer) -> None:
                                          "auto (2mm,8mm,12mm, each kept off the flange of a "
                                          "wheelset with a vertical coordinate), "
                                          "irregularities (half-sine:6mm:20m@50m), transition "
-                                         "(run in through the route's transition)."),
+                                         "(run in through the route's transition), "
+                                         "toward-cycle:S (start the fraction S of the way from "
+                                         "the equilibrium to the stable cycle: finds cycles "
+                                         "between the two)."),
         duration: str = typer.Option(None, "--duration", help="Run length per speed (sweep: "
                                      "15s) or per bisection run (bisection: 30s)."),
         discard: str = typer.Option("10s", "--discard", help="Transient discarded (sweep)."),

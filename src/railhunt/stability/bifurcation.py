@@ -8,6 +8,8 @@ Three ways, all returning a :class:`BifurcationDiagram`:
   separate branches, largest first (:func:`railhunt.stability.sweep.attractor_branches`). A run
   that has not settled by the end of ``duration`` is extended, one ``duration`` at a time, up to
   ``max_duration``; one still growing or decaying then is ``transient`` and no branch point.
+  A ``toward-cycle:S`` disturbance starts between the equilibrium and the stable cycle, where
+  attractors lie that no offset reaches;
   Derailed runs are listed, never counted as hunting; V_n and its status and warnings come from
   :func:`railhunt.stability.sweep.sweep_verdict`;
 * ``"ramp"``: one speed-reducing run; its cycle envelope is drawn from the start speed down to
@@ -32,10 +34,11 @@ import numpy as np
 
 from ..errors import InputError
 from .settings import ContinuationSettings, RampSettings, with_changes
-from .sweep import _dist_key, carrying_bodies
+from .sweep import NO_CYCLE, _dist_key, carrying_bodies
 
 __all__ = ["BifurcationDiagram", "bifurcation_diagram", "sweep_diagram", "BIFURCATION_METHODS",
-           "OBSERVED_LARGEST", "body_amplitudes", "parse_disturbance", "disturbance_keys"]
+           "OBSERVED_LARGEST", "body_amplitudes", "parse_disturbance", "disturbance_keys",
+           "check_disturbances", "TOWARD_CYCLE", "NO_CYCLE"]
 
 BIFURCATION_METHODS = ("sweep", "ramp", "continuation", "bisection")
 OBSERVED_LARGEST = "largest wheelset y"
@@ -145,6 +148,7 @@ def sweep_diagram(ds, linear_critical_speed: float, observed: str) -> Bifurcatio
                 for k, b in enumerate(raw)]
     vd = sweep_verdict(ds, linear_critical_speed, branches=raw)
     extra = {"derailed_cases": vd.derailed, "transient_cases": vd.transient,
+             "not_run_cases": vd.not_run,
              "nonlinear_critical_speed_bracket_m_s": list(vd.bracket) if vd.bracket else None}
     return BifurcationDiagram(branches, linear_critical_speed, vd.speed, "sweep", observed, ds,
                               vd.status, vd.warnings, vd.bound, extra)
@@ -180,12 +184,18 @@ def parse_disturbance(item):
           (seed 002's 6 mm / 20 m half-sine), met on the run's route
           (:func:`railhunt.track.parse_irregularity`);
         * ``"transition"``: run from the start of the track case's route (tangent lead-in,
-          transition, curve), centred on the tangent.
+          transition, curve), centred on the tangent;
+        * ``"toward-cycle:S"`` (``S`` a fraction, 0 < S < 1; ``"toward-cycle"``: 0.5): start
+          the fraction ``S`` of the way from the equilibrium to a state on the stable hunting
+          cycle at the run's speed (:func:`railhunt.stability.edge_tracking.segment_start`),
+          which reaches attractors between the two that no offset about the rest state reaches
+          (seed 000's small ring); on the steady track case only.
 
     Returns
     -------
     (kind, value)
-        ``("offset", float [m])``, ``("irregularity", str)`` or ``("transition", None)``.
+        ``("offset", float [m])``, ``("irregularity", str)``, ``("transition", None)`` or
+        ``("toward-cycle", float [-])``.
     """
     from ..quantities import disturbance
 
@@ -196,6 +206,17 @@ def parse_disturbance(item):
     low = text.lower()
     if low == "transition":
         return "transition", None
+    if low.startswith(TOWARD_CYCLE):
+        rest = low[len(TOWARD_CYCLE):]
+        try:
+            frac = 0.5 if rest == "" else float(rest[1:]) if rest.startswith(":") else None
+        except ValueError:
+            frac = None
+        if frac is None or not 0.0 < frac < 1.0:
+            raise InputError("disturbances", item, "toward-cycle:S with S a fraction of the "
+                             "segment from the equilibrium to the stable cycle, 0 < S < 1 "
+                             "(e.g. toward-cycle:0.5)")
+        return TOWARD_CYCLE, frac
     if low.startswith("half-sine") or ":" in low:
         from ..track import parse_irregularity
 
@@ -205,9 +226,12 @@ def parse_disturbance(item):
         return "offset", float(disturbance(text, "disturbances"))
     except InputError as exc:
         raise InputError("disturbances", item, "a lateral offset (8mm, within +-50 mm), an "
-                         "irregularity (half-sine:6mm:20m@50m) or transition"
+                         "irregularity (half-sine:6mm:20m@50m), transition or toward-cycle:S"
                          + (f" ({exc.allowed})" if "unit" in exc.allowed else "")) from None
 
+
+#: the disturbance kind that starts on the segment toward the stable cycle (parse_disturbance)
+TOWARD_CYCLE = "toward-cycle"
 
 #: the sweep's start offsets [m] when none are given, each through
 #: :meth:`railhunt.model.Model.default_disturbance` (:func:`default_disturbances`)
@@ -246,6 +270,20 @@ def disturbance_keys(disturbances) -> list:
     return [f"{v * 1e3:g}mm" if k == "offset" else str(d).strip() for (k, v), d in zip(kinds, items)]
 
 
+def check_disturbances(model, disturbances) -> None:
+    """Refuse sweep disturbances the model's track case cannot run, before any run: a
+    ``transition`` needs a route with a transition; a ``toward-cycle`` start the steady track
+    case without an irregularity (the segment to the stable cycle is one of the autonomous
+    flow). Raises :class:`railhunt.errors.InputError` (field ``disturbances``)."""
+    kinds = {parse_disturbance(d)[0] for d in disturbances}
+    if "transition" in kinds:
+        _transition_route(model)
+    if TOWARD_CYCLE in kinds and (model.on_route or model.track.irregularity.components):
+        raise InputError("disturbances", TOWARD_CYCLE, "a track case without an irregularity "
+                         "(the segment from the equilibrium to the stable cycle is one of the "
+                         "steady curve's autonomous flow)")
+
+
 def _transition_route(model):
     """The model's track case, when its route has a transition (else InputError)."""
     from ..track import Transition
@@ -268,6 +306,8 @@ def _disturb(m, kind, value):
         return (m.set_route() if m.track.irregularity.components else m), value
     if kind == "transition":
         return m.set_route(_transition_route(m)), 0.0
+    if kind == TOWARD_CYCLE:
+        return m, 0.0
     return m.set_route(m.track.replace(irregularity=parse_irregularity(value))), 0.0
 
 
@@ -276,15 +316,17 @@ def _end_state(r, layout) -> np.ndarray:
     return np.array([float(r.dataset[name].values[-1]) for name in layout.names])
 
 
-def _settled_run(m, duration, discard, budget, offset, names):
-    """One sweep run on the prepared model ``m``: ``duration`` from the offset start, continued
-    from its end state one ``duration`` at a time while the motion of the retained part has not
-    settled, up to ``budget`` [s] in all. Returns the sweep's run tuple for the last piece
-    (times, observed signal, status, body signals, ``{"duration_s", "message"}``)."""
+def _settled_run(m, duration, discard, budget, offset, names, x0=None):
+    """One sweep run on the prepared model ``m``: ``duration`` from the offset start (or from
+    the state ``x0``), continued from its end state one ``duration`` at a time while the motion
+    of the retained part has not settled, up to ``budget`` [s] in all. Returns the sweep's run
+    tuple for the last piece (times, observed signal, status, body signals,
+    ``{"duration_s", "message"}``)."""
     from ..assess.regime import classify_regime
     from ..simulate.result import simulate
 
-    r = simulate(m, duration, disturbance=offset, outputs=False)
+    r = (simulate(m, duration, disturbance=offset, outputs=False) if x0 is None else
+         simulate(m, duration, x0=x0, outputs=False))
     total = duration
     while r.status.label == "ok" and total + duration <= budget * (1 + 1e-12):
         y = r.state(r.most_moving_wheelset(discard))
@@ -337,8 +379,10 @@ def bifurcation_diagram(model, speeds, *, method: str = "sweep", disturbances=No
     method : {"sweep", "ramp", "continuation", "bisection"}
     disturbances : sequence of float [m] or str
         Disturbances of the sweep's runs (:func:`parse_disturbance`): initial lateral offsets of
-        the leading wheelset, irregularities such as ``"half-sine:6mm:20m@50m"``, or
-        ``"transition"`` (run in from the tangent through the route's transition). None
+        the leading wheelset, irregularities such as ``"half-sine:6mm:20m@50m"``,
+        ``"transition"`` (run in from the tangent through the route's transition), or
+        ``"toward-cycle:S"`` (the fraction S of the way from the equilibrium to the stable
+        cycle; a speed without a stable cycle gets the status ``"no-cycle"``, no run). None
         (default): :func:`default_disturbances` (2, 8 and 12 mm, less where an offset would
         put the leading wheelset onto its flange).
     duration, discard : float [s]
@@ -422,8 +466,7 @@ def bifurcation_diagram(model, speeds, *, method: str = "sweep", disturbances=No
         names = lateral_bodies(model.layout)
         disturbances = disturbance_keys(default_disturbances(model) if disturbances is None
                                         else disturbances)
-        if any(parse_disturbance(d)[0] == "transition" for d in disturbances):
-            _transition_route(model)  # fails here, before any run
+        check_disturbances(model, disturbances)  # fails here, before any run
 
         budget = 4.0 * duration if max_duration is None else float(max_duration)
         if not budget >= duration:
@@ -432,7 +475,16 @@ def bifurcation_diagram(model, speeds, *, method: str = "sweep", disturbances=No
         def run(v, d):
             kind, value = parse_disturbance(d)
             mm, offset = _disturb(model.copy().set_speed(v), kind, value)
-            return _settled_run(mm, duration, discard, budget, offset, names)
+            x0 = None
+            if kind == TOWARD_CYCLE:
+                from .edge_tracking import segment_start
+
+                x0, info = segment_start(mm, value, settle=duration)
+                if x0 is None:
+                    return (np.zeros(0), np.zeros(0), NO_CYCLE, {},
+                            {"duration_s": 0.0, "message": "no stable cycle to start toward: "
+                             + info["reason"]})
+            return _settled_run(mm, duration, discard, budget, offset, names, x0)
 
         def finished(p):
             if progress is not None:

@@ -37,7 +37,8 @@ flow is not smooth enough (dry friction: monodromy errors 0.07-0.42 on the heavy
    ``x(s) = x_e + s (x_c - x_e)`` from the equilibrium to a state ``x_c`` on the stable cycle
    (:func:`stable_cycle_run`: carried down in speed in small steps), which joins the two basins
    and so crosses their boundary; several phases of ``x_c`` are tried in turn
-   (:func:`cycle_phase_states`).
+   (:func:`cycle_phase_states`). The sweep's ``toward-cycle:S`` disturbance starts on the same
+   segment (:func:`segment_start`), where attractors between the two may lie.
 
 Each run is classified by the existing machinery: :func:`railhunt.assess.regime.classify_regime`
 on the run's end (extended one ``duration`` at a time while it has not settled, as the sweep's
@@ -65,7 +66,8 @@ from ..errors import INTERRUPTS, InputError, reraise_unless_interrupt
 
 __all__ = ["EdgeRun", "SaddleCycle", "edge_bisection", "lingering_window", "saddle_cycle_of_flow",
            "saddle_cycle_toward_cycle", "cycle_phase_states", "stable_cycle_run", "saddle_cycle",
-           "saddle_branch", "saddle_branch_dict", "OUTCOMES", "FAMILIES"]
+           "saddle_branch", "saddle_branch_dict", "rest_state", "segment_start", "OUTCOMES",
+           "FAMILIES"]
 
 #: start families of :func:`saddle_cycle` (``toward``)
 FAMILIES = ("offset", "cycle")
@@ -1086,6 +1088,69 @@ def stable_cycle_run(model, speed: float, *, x0=None, x0_speed: float | None = N
     return out, info
 
 
+def rest_state(model) -> np.ndarray:
+    """The state the start offsets and segments are taken about: the equilibrium at the model's
+    speed on a curve (:func:`railhunt.stability.equilibrium.find_equilibrium`, the curving
+    equilibrium, as the ramp starts: the best state found, when finite, since with dry friction
+    Newton may stop short of its tolerance), zeros on tangent track."""
+    x = np.zeros(model.layout.size)
+    if model.track.curvature != 0.0:
+        from .equilibrium import find_equilibrium
+
+        eq = find_equilibrium(model)
+        if np.all(np.isfinite(eq.x)):
+            x = np.asarray(eq.x, float)
+    return x
+
+
+def segment_start(model, fraction: float, *, settle: float = 8.0, rtol: float = 1e-8,
+                  atol: float = 1e-11):
+    """A start state on the segment from the equilibrium to the stable hunting cycle:
+    ``x(s) = x_e + s (x_c - x_e)`` (the family of ``saddle_cycle(toward="cycle")``), for a
+    sweep run that is to reach the attractors *between* the rest state and the stable cycle
+    (seed 000's "small ring" beside the "large ring": from offsets about the rest state every
+    run ends on the rest state or on the large cycle).
+
+    ``x_e`` is :func:`rest_state`; ``x_c`` the last state of :func:`stable_cycle_run` at the
+    model's speed from the default offset about ``x_e`` (the cycle found up to 17 % faster and
+    carried down in 0.25 % steps where the offset does not reach it at this speed). Its runs
+    last ``settle``, up to three times that while their envelope still changes: near the fold
+    an offset run that decays slowly past the saddle is still far from rest after a short
+    budget and would be taken for the cycle, so ``settle`` should be at least the sweep's run
+    length.
+
+    Parameters
+    ----------
+    model : railhunt.model.Model
+        At its speed, on its steady track case.
+    fraction : float [-]
+        ``s``, strictly between 0 (the equilibrium) and 1 (the state on the stable cycle).
+    settle : float [s]
+        Run length of :func:`stable_cycle_run`.
+    rtol, atol : float
+        Integrator tolerances of those runs.
+
+    Returns
+    -------
+    (x0, info)
+        ``x0``: the start state (numpy array on the model's layout), or None when there is no
+        stable cycle at this speed (below the fold of its branch); ``info``: dict with
+        ``cycle_amplitude_m`` (half peak-to-peak of the wheelset that moves most on the stable
+        cycle, NaN without one), ``found_at_m_s`` and ``reason`` (why there is no start).
+    """
+    if not 0.0 < float(fraction) < 1.0:
+        raise InputError("fraction", fraction, "a fraction of the segment strictly between 0 "
+                         "(the equilibrium) and 1 (the stable cycle)")
+    x_e = rest_state(model)
+    run, info = stable_cycle_run(model, model.speed, x_base=x_e, settle=settle, rtol=rtol,
+                                 atol=atol)
+    out = {"found_at_m_s": info["found_at_m_s"], "reason": info["reason"],
+           "cycle_amplitude_m": float(run.end_amplitude) if run is not None else float("nan")}
+    if run is None:
+        return None, out
+    return x_e + float(fraction) * (run.X[-1] - x_e), out
+
+
 def saddle_cycle(model, speed: float, *, a_lo: float | None = None, a_hi: float | None = None,
                  base: str = "equilibrium", duration: float = 30.0, budget: float | None = None,
                  tol: float = 1e-9, segment_tol: float = 1e-9, refinements: int = 1,
@@ -1162,15 +1227,7 @@ def saddle_cycle(model, speed: float, *, a_lo: float | None = None, a_hi: float 
     a_lo = 1e-4 if a_lo is None else Q.disturbance(a_lo, "a_lo")
     if not (0 <= a_lo < a_hi):
         raise InputError("a_lo", a_lo, f"an offset from 0 up to below a_hi = {a_hi * 1e3:g} mm")
-    x_base = np.zeros(m.layout.size)
-    if base == "equilibrium" and m.track.curvature != 0.0:
-        # as the ramp's start (railhunt.stability.ramp): the best equilibrium state found, when
-        # finite (with dry friction Newton may stop short of the tolerance)
-        from .equilibrium import find_equilibrium
-
-        eq = find_equilibrium(m)
-        if np.all(np.isfinite(eq.x)):
-            x_base = eq.x
+    x_base = rest_state(m) if base == "equilibrium" else np.zeros(m.layout.size)
     # the wheelset that carries the cycle: the one with the largest lateral motion on average
     wheelsets = {f"{w}.y": m.layout.index(f"{w}.y") for w in m.wheelset_names
                  if f"{w}.y" in m.layout}

@@ -34,7 +34,13 @@ from ..assess.regime import OSCILLATING, classify_regime
 from ..executor import map_cases
 
 __all__ = ["SweepPoint", "constant_speed_sweep", "sweep_dataset", "attractor_branches",
-           "sweep_critical_speed", "sweep_verdict", "SweepVerdict", "carrying_bodies"]
+           "sweep_critical_speed", "sweep_verdict", "SweepVerdict", "carrying_bodies", "NO_CYCLE"]
+
+#: a run's status where its start needs a stable cycle at its speed and there is none (a
+#: ``toward-cycle`` start below the fold of the cycle's branch,
+#: :func:`railhunt.stability.bifurcation.parse_disturbance`): no run was made, which is neither
+#: a failure of the vehicle nor hunting
+NO_CYCLE = "no-cycle"
 
 
 def carrying_bodies(amplitudes: dict, fraction: float = 0.2) -> list:
@@ -429,6 +435,9 @@ class SweepVerdict:
     transient : list of dict
         Each run still growing or decaying at its end: ``speed_m_s``, ``disturbance``,
         ``trend_per_cycle``, ``duration_s``.
+    not_run : list of dict
+        Each case without a run (status :data:`NO_CYCLE`): ``speed_m_s``, ``disturbance``,
+        ``message``.
     """
 
     speed: float
@@ -438,6 +447,7 @@ class SweepVerdict:
     warnings: list = field(default_factory=list)
     derailed: list = field(default_factory=list)
     transient: list = field(default_factory=list)
+    not_run: list = field(default_factory=list)
 
 
 def _fmt_dist(d) -> str:
@@ -480,18 +490,27 @@ def sweep_verdict(ds, linear_critical_speed: float = float("nan"), branches=None
     msg = ds["message"].values if "message" in ds else np.full(reg.shape, "", dtype=object)
     trend = ds["trend_per_cycle"].values if "trend_per_cycle" in ds else np.full(reg.shape, np.nan)
     dur = ds["duration"].values if "duration" in ds else np.full(reg.shape, np.nan)
-    failed, transient, warnings = [], [], []
+    failed, transient, not_run, warnings = [], [], [], []
     for i, v in enumerate(speeds):
         for j, d in enumerate(dists):
             st = str(status[i, j])
-            if st and st != "ok":
+            if st == NO_CYCLE:
+                not_run.append({"speed_m_s": float(v), "disturbance": _dist_key(d),
+                                "message": str(msg[i, j])})
+            elif st and st != "ok":
                 failed.append({"speed_m_s": float(v), "disturbance": _dist_key(d), "status": st,
                                "message": str(msg[i, j])})
             elif str(reg[i, j]) == "transient":
                 transient.append({"speed_m_s": float(v), "disturbance": _dist_key(d),
                                   "trend_per_cycle": float(trend[i, j]),
                                   "duration_s": float(dur[i, j])})
-    n_cases = int(np.sum(status != ""))
+    n_cases = int(np.sum((status != "") & (status != NO_CYCLE)))
+    if not_run:
+        warnings.append(
+            f"{len(not_run)} start(s) toward the stable cycle had no stable cycle at their speed "
+            "and were not run (at " + ", ".join(f"{c['speed_m_s']:g} m/s with "
+                                                f"{_fmt_dist(c['disturbance'])}" for c in not_run[:6])
+            + (", ..." if len(not_run) > 6 else "") + "): below the fold of its branch")
     if failed:
         kinds = sorted({f["status"] for f in failed})
         ex = failed[0]
@@ -513,7 +532,7 @@ def sweep_verdict(ds, linear_critical_speed: float = float("nan"), branches=None
                         "speed from this sweep (a sweep sees only the cycles its disturbances "
                         "reach; the ramp and continuation of critical-speed find others)")
         return SweepVerdict(float("nan"), "no-hunting", warnings=warnings, derailed=failed,
-                            transient=transient)
+                            transient=transient, not_run=not_run)
     low = min(br, key=lambda b: min(b["speed_m_s"]))
     v_low = float(min(low["speed_m_s"]))
     if len(low["speed_m_s"]) == 1:
@@ -524,19 +543,21 @@ def sweep_verdict(ds, linear_critical_speed: float = float("nan"), branches=None
         warnings.append(f"a settled cycle already at the lowest speed of the range ({v_low:g} m/s): "
                         f"V_n is at or below it (an upper bound); extend the range down")
         bound = min(v_low, vc) if np.isfinite(vc) else v_low
-        return SweepVerdict(float("nan"), "bound", bound, None, warnings, failed, transient)
+        return SweepVerdict(float("nan"), "bound", bound, None, warnings, failed, transient,
+                            not_run)
     if np.isfinite(vc) and v_low > vc:
         warnings.append(f"the lowest settled cycle ({v_low:g} m/s) lies above the linear critical "
                         f"speed ({vc:.2f} m/s): the equilibrium is unstable from V_c on, so V_n <= V_c "
                         "(an upper bound); no disturbance reached a cycle below V_c (or the Hopf "
                         "bifurcation is supercritical)")
-        return SweepVerdict(float("nan"), "bound", vc, None, warnings, failed, transient)
+        return SweepVerdict(float("nan"), "bound", vc, None, warnings, failed, transient, not_run)
     below = float(speeds[speeds < v_low].max())
     unsure = [c for c in transient if c["speed_m_s"] == below]
     if unsure:
         warnings.append(f"at {below:g} m/s, the speed below the lowest settled cycle, {len(unsure)} "
                         "run(s) had not settled: the cycle may live there too")
-    return SweepVerdict(v_low, "ok", float("nan"), (below, v_low), warnings, failed, transient)
+    return SweepVerdict(v_low, "ok", float("nan"), (below, v_low), warnings, failed, transient,
+                        not_run)
 
 
 def sweep_critical_speed(ds, linear_critical_speed: float = float("nan")) -> float:
