@@ -259,6 +259,29 @@ def sweep(name: str, speeds_kmh: list, disturbances: list, radius=RADIUS, cant=C
             "V_c_m_s": float(d.linear_critical_speed), "wall_s": time.perf_counter() - t0}
 
 
+def follow(name: str, speeds_kmh: list, start_kmh: float, disturbance, radius=RADIUS, cant=CANT,
+           track=TRACK, duration=15.0) -> dict:
+    """One stable cycle followed down and up the speed grid by constant-speed runs from each
+    speed's end state (``bifurcation_diagram(method="follow")``,
+    :func:`railhunt.stability.edge_tracking.follow_cycle`), from ``disturbance`` at
+    ``start_kmh``: where the cycle lives, and where it is lost (decays, jumps)."""
+    from railhunt.model import assemble
+    from railhunt.stability.bifurcation import bifurcation_diagram
+
+    m = assemble(_vehicle(name, 1.0, None), _case(radius, cant, track), speed=start_kmh * KMH)
+    t0 = time.perf_counter()
+    d = bifurcation_diagram(m, np.array(speeds_kmh, dtype=float) * KMH, method="follow",
+                            follow_from=start_kmh * KMH, disturbances=[disturbance],
+                            duration=duration, linear=False)
+    out = d.to_json()
+    out.pop("observed", None)
+    out.update({"name": name, "start_kmh": start_kmh,
+                "disturbance": disturbance if isinstance(disturbance, str) else
+                f"{disturbance * 1e3:g} mm",
+                "wall_s": time.perf_counter() - t0})
+    return out
+
+
 def saddle(name: str, speeds_kmh: list, radius=RADIUS, cant=CANT, track=TRACK, duration=8.0,
            refinements=1, tol=1e-7, wedge_form=None, toward="offset", phases=3) -> dict:
     """The unstable (saddle) cycle between the curving equilibrium and the stable cycle at each
@@ -447,6 +470,12 @@ SADDLE_PHASES_CYCLE = 2
 #: from 0.4 to 0.6 of the way (docs/heavy-haul.md); each start costs 1-4 minutes of one core
 #: (the stable cycle carried down from up to 17 % faster)
 TOWARD_SPEEDS, TOWARD_DISTURBANCES = [68.0, 70.0, 72.0], [0.012, "toward-cycle:0.5"]
+#: the stable cycles followed in speed by runs from each speed's end state (speed grid [km/h],
+#: start speed [km/h], start): the small one from half-way to the large cycle at 70 km/h
+#: (one-off runs: on it from 69.5 to 70 km/h in 0.5 / 1 km/h steps, so 0.25 km/h here), the
+#: large one from the 8 mm offset at 78 km/h, above V_c (76.0 km/h), where it grows
+FOLLOW_SMALL = ([float(v) for v in np.arange(66.0, 74.01, 0.25)], 70.0, "toward-cycle:0.5")
+FOLLOW_LARGE = ([float(v) for v in np.arange(66.0, 90.01, 0.5)], 78.0, 0.008)
 
 
 class _Unknown(dict):
@@ -514,6 +543,12 @@ def run_study(st, quick: bool) -> dict:
         res["sweep_toward"] = st.case("sweep curve empty toward cycle", sweep, inputs=_pre(EMPTY),
                                       name=EMPTY, speeds_kmh=TOWARD_SPEEDS,
                                       disturbances=TOWARD_DISTURBANCES)
+        res["follow_small"] = st.case("follow curve empty small cycle", follow, inputs=_pre(EMPTY),
+                                      name=EMPTY, speeds_kmh=FOLLOW_SMALL[0],
+                                      start_kmh=FOLLOW_SMALL[1], disturbance=FOLLOW_SMALL[2])
+        res["follow_large"] = st.case("follow curve empty large cycle", follow, inputs=_pre(EMPTY),
+                                      name=EMPTY, speeds_kmh=FOLLOW_LARGE[0],
+                                      start_kmh=FOLLOW_LARGE[1], disturbance=FOLLOW_LARGE[2])
     res["route"] = st.case("route empty", route_run, inputs=_pre(EMPTY), name=EMPTY, speed_kmh=85.0, curve_m=300.0)
     vn = _kmh(res["srm"][EMPTY]["V_n_m_s"])
     if math.isfinite(vn):
@@ -660,6 +695,8 @@ def rows(st, res) -> None:
         coexisting_cycle_rows(st, res)
     if "sweep_toward" in res:
         toward_sweep_rows(st, res)
+    if "follow_small" in res:
+        follow_rows(st, res)
 
     for key, label in (("route", "85 km/h (the paper's speed)"), ("route_ratio", "1.11 V_n")):
         if key not in res:
@@ -821,6 +858,52 @@ def toward_sweep_rows(st, res) -> None:
                    PAPER["large_ring_mm"], rel=TOL_RING, unit="mm", source=src, method=how,
                    reason=f"the rings' tolerance (TOL_RING {TOL_RING:g})",
                    expect_difference="below the paper's large ring (docs/heavy-haul.md)")
+
+
+def follow_rows(st, res) -> None:
+    """The large and the small stable cycle followed in speed by runs (issue 15: "followed by
+    continuation"): where each lives and how it is lost, the large one's fold against the
+    speed-reducing V_n."""
+    src = f"{SRC}, Figs. 12-14 ('two stable limit cycles')"
+    vn = _kmh(res["srm"][EMPTY]["V_n_m_s"])
+    spans = {}
+    for key, what in (("follow_large", "large"), ("follow_small", "small")):
+        f = _nan_tree(res[key])
+        b = f["branches"][0]
+        sp = [v / KMH for v in b["speed_m_s"]]
+        dn, up = f["followed"]["down"] or {}, f["followed"]["up"] or {}
+        how = (f"from {f['disturbance']} at {f['start_kmh']:g} km/h, runs of 15 s (extended up "
+               f"to 45 s) from each speed's end state (follow_cycle); {f['wall_s']:.0f} s wall")
+        if not sp:
+            st.value(f"{what} cycle followed in speed", "not found", method=how,
+                     note="; ".join(f["warnings"]))
+            continue
+        spans[what] = (min(sp), max(sp))
+        amps = b["amplitude_m"]
+        lost = lambda r: (f"lost at {_kmh(r['lost_at_m_s']):.2f} km/h: {r['reason']}"
+                          if r.get("status") == "lost" else f"{r.get('status', 'not run')}")
+        st.value(f"{what} cycle followed in speed: lowest speed on it", min(sp), unit="km/h",
+                 method=how, note=f"down: {lost(dn)}")
+        st.value(f"{what} cycle followed in speed: highest speed on it", max(sp), unit="km/h",
+                 method=how, note=f"up: {lost(up)}" + ("; the grid's end" if up.get("status") == "ok"
+                                                       else ""))
+        st.value(f"{what} cycle followed in speed: half peak-to-peak from its lowest to its highest "
+                 "speed", f"{amps[0] * 1e3:.2f} to {amps[-1] * 1e3:.2f} mm", method=how,
+                 note="wheelsets: " + ", ".join(sorted(set(b.get("observed", [])))))
+    if "large" in spans:
+        f = _nan_tree(res["follow_large"])
+        step = 0.5
+        st.compare("large cycle followed down: its lowest speed against the speed-reducing V_n",
+                   spans["large"][0], vn, abs=step + 0.002 * vn, unit="km/h",
+                   source="railhunt's speed-reducing method (a second method)",
+                   reason=f"one grid step ({step:g} km/h) plus the speed-reducing refinement's "
+                   "bracket (0.2 %)", method="follow_cycle down in 0.5 km/h steps")
+    if "large" in spans and "small" in spans:
+        lo, hi = max(spans["large"][0], spans["small"][0]), min(spans["large"][1], spans["small"][1])
+        st.value("speeds where the small and the large cycle coexist (both followed)",
+                 f"{lo:.2f}-{hi:.2f} km/h" if hi >= lo else "none",
+                 method="the overlap of the two followed branches' speeds",
+                 note=f"{src} draws the two rings at one speed and gives no range")
 
 
 def saddle_rows(st, res) -> None:
@@ -1195,16 +1278,24 @@ def figures(st, res):
                           "speed_m_s": [d["speed_m_s"] for d in edge],
                           "amplitude_m": [d["edge_amplitude_m"] for d in edge],
                           "stable": [False] * len(edge)})
+        for key, what in (("follow_large", "large cycle"), ("follow_small", "small cycle")):
+            if key in res:
+                b = dict(_nan_tree(res[key])["branches"][0])
+                b["label"] = f"{what} followed (simulation)"
+                extra.append(b)
         fig, ax = plt.subplots(figsize=(7, 4.5))
         plot_bifurcation(br + extra, linear_critical_speed=sw["V_c_m_s"],
                          nonlinear_critical_speed=res["srm"][EMPTY]["V_n_m_s"],
                          amplitude_label="half peak-to-peak of the most moving wheelset [mm]",
-                         ax=ax, title="empty wagon, R 600 m / 55 mm: sweep and bisection")
-        ax.set_xlim(95.0, 142.0)
+                         ax=ax, title="empty wagon, R 600 m / 55 mm: sweep, followed cycles and "
+                         "bisection")
+        # the fold region: the saddle speeds (69-75 km/h), V_n 68.7 and V_c 76.0 km/h
+        ax.set_xlim(62.0, 92.0)
         fig.tight_layout()
-        st.figure(fig, "fig13_unstable_branch.png", "The sweep's settled cycles and the unstable "
-                  "cycle between them and the curving equilibrium, by bisection of the start "
-                  "offset (dashed; V_n from the speed-reducing method, V_c linear)")
+        st.figure(fig, "fig13_unstable_branch.png", "The sweep's settled cycles, the large and "
+                  "the small stable cycle followed in speed by runs, and the unstable cycle "
+                  "between them and the curving equilibrium, by bisection (dashed; V_n from the "
+                  "speed-reducing method, V_c linear)")
 
 
 if __name__ == "__main__":

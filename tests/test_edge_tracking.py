@@ -274,15 +274,22 @@ def test_cooperrider_no_bracket_above_vc_and_below_the_fold(cooperrider):
 
 
 @pytest.fixture(scope="module")
-def continued(cooperrider):
-    """The continued unstable branch: speeds [m/s], amplitudes [m] of the wheelset that moves
-    most, periods [s], sorted by speed."""
+def continued_branch(cooperrider):
+    """V_n (the fold) [m/s] and the branch of the periodic-orbit continuation with Floquet
+    multipliers from 1.15 V_c down."""
     from railhunt.stability.linear import linear_critical_speed
     from railhunt.stability.nonlinear import continuation_critical_speed
 
     vc = linear_critical_speed(cooperrider).speed
-    vn, br = continuation_critical_speed(cooperrider, 1.15 * vc, v_min=0.3 * vc, step=0.5,
-                                         max_steps=120, rk4_step=2e-4)
+    return continuation_critical_speed(cooperrider, 1.15 * vc, v_min=0.3 * vc, step=0.5,
+                                       max_steps=120, rk4_step=2e-4)
+
+
+@pytest.fixture(scope="module")
+def continued(cooperrider, continued_branch):
+    """The continued unstable branch: speeds [m/s], amplitudes [m] of the wheelset that moves
+    most, periods [s], sorted by speed."""
+    vn, br = continued_branch
     unstable = ~np.asarray(br.stable) & (np.asarray(br.parameter) > vn)
     v = np.asarray(br.parameter)[unstable]
     ylat = cooperrider.wheelset_lateral_indices()
@@ -522,3 +529,112 @@ def test_cli_sweep_toward_cycle_json(capsys):
     assert out["nonlinear_critical_speed_upper_bound_m_s"] == pytest.approx(53.2)
     assert [b["speed_m_s"] for b in out["branches"]] == [[53.2]]
     assert out["branches"][0]["amplitude_m"][0] == pytest.approx(9.67e-3, rel=0.01)
+
+
+def test_follow_cycle_down_to_the_fold_of_the_continued_branch(cooperrider, continued_branch):
+    """The stable cycle found at 54.2 m/s (above V_c = 54.05) followed down in 0.1 m/s steps
+    by constant-speed runs from each speed's end state: its amplitudes lie on the stable part
+    of the periodic-orbit continuation, and it is lost within one step below the continuation's
+    fold (V_n = 52.59 m/s). About 10 s warm."""
+    from railhunt.stability.edge_tracking import follow_cycle, stable_cycle_run
+
+    vn, br = continued_branch
+    run, _ = stable_cycle_run(cooperrider, 54.2, settle=20.0)
+    speeds = np.round(np.arange(54.2, 51.95, -0.1), 2)
+    fc = follow_cycle(cooperrider, run.X[-1], speeds, settle=20.0)
+    assert fc.status == "lost" and fc.speeds == list(speeds[:len(fc.speeds)])
+    # the last speed on the cycle lies above the fold, the first without it at most one step
+    # below (margin 0.02 m/s: the continuation's fold is located to about 0.01 m/s)
+    assert fc.speeds[-1] > vn - 0.02 and fc.lost_at < vn + 0.02
+    assert fc.lost_at == pytest.approx(fc.speeds[-1] - 0.1)
+    assert "rest" in fc.reason or "decaying" in fc.reason
+    ylat = cooperrider.wheelset_lateral_indices()
+    stable = np.asarray(br.stable) & (np.asarray(br.parameter) > vn)
+    v = np.asarray(br.parameter)[stable]
+    a = np.max([br.amplitude(j) for j in ylat], axis=0)[stable]
+    order = np.argsort(v)
+    for speed, amp in zip(fc.speeds, fc.amplitudes):
+        if speed > vn + 0.1 and speed <= v.max():
+            a_c = float(np.interp(speed, v[order], a[order]))
+            # the stable branch is flat away from the fold (9.6-10 mm); 2 %: a half peak-to-peak
+            # over 5 s of a 20 s run against the orbit's, measured within 0.12 %
+            assert amp == pytest.approx(a_c, rel=0.02), speed
+    assert all(o.startswith("wheelset") for o in fc.observed)
+    assert fc.to_json()["lost_at_m_s"] == fc.lost_at
+
+
+def test_follow_cycle_bad_input(cooperrider):
+    from railhunt.errors import InputError
+    from railhunt.stability.edge_tracking import follow_cycle
+
+    x0 = np.zeros(cooperrider.layout.size)
+    for kw, field in (({"max_change": 1.5}, "max_change"), ({"threshold": 0.0}, "threshold"),
+                      ({"settle": -1.0}, "settle")):
+        with pytest.raises(InputError) as exc:
+            follow_cycle(cooperrider, x0, [53.0], **kw)
+        assert exc.value.field == field
+    fc = follow_cycle(cooperrider, x0, [53.0, 52.9], settle=5.0)
+    assert fc.status == "no-cycle" and fc.speeds == [] and fc.lost_at == 53.0
+
+
+def test_follow_diagram_from_a_start_toward_the_cycle(cooperrider, continued_branch):
+    """--method follow: the cycle reached at 53.2 m/s by the start 0.9 of the way to the stable
+    cycle (the 8 mm offset decays there), followed down to the fold and up to 54.2 m/s: one
+    stable branch over both, V_n its lowest speed, bracketed by the speed where it was lost."""
+    from railhunt.stability.bifurcation import bifurcation_diagram
+
+    vn_c, _ = continued_branch
+    speeds = np.round(np.arange(52.4, 54.21, 0.2), 2)
+    d = bifurcation_diagram(cooperrider, speeds, method="follow", follow_from=53.2,
+                            disturbances=["toward-cycle:0.9"], duration=20.0)
+    (br,) = d.branches
+    assert d.method == "follow" and br["stable"] == [True] * len(br["speed_m_s"])
+    # from 52.6 (the fold 52.58 lies between 52.4 and 52.6) up to 54.2 m/s, every grid speed
+    assert br["speed_m_s"] == pytest.approx(list(speeds[1:]))
+    assert d.status == "ok" and d.nonlinear_critical_speed == pytest.approx(52.6)
+    lo, hi = d.extra["nonlinear_critical_speed_bracket_m_s"]
+    assert lo == pytest.approx(52.4) and lo < vn_c < hi
+    assert d.extra["followed"]["up"]["status"] == "ok"
+    # the amplitude grows with speed on the stable branch (9.56 to 9.82 mm, as the test above)
+    assert np.all(np.diff(br["amplitude_m"]) > 0) and 9.4e-3 < br["amplitude_m"][0] < 9.7e-3
+
+
+def test_cli_follow_json(capsys):
+    import json
+
+    from railhunt.cli import main
+
+    # from the default offset (8 mm) at the highest speed, 54.4 m/s (above V_c = 54.05: the
+    # offset grows onto the cycle), down to the fold (52.58 m/s)
+    assert main(["bifurcation", "cooperrider", "--speeds", "52.4m/s:54.4m/s:0.4m/s", "--method",
+                 "follow", "--duration", "20s", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["method"] == "follow" and out["status"] == "ok"
+    (br,) = out["branches"]
+    assert br["label"] == "stable cycle followed from 54.4 m/s (8 mm)"
+    assert br["speed_m_s"] == pytest.approx([52.8, 53.2, 53.6, 54.0, 54.4])
+    assert out["nonlinear_critical_speed_m_s"] == pytest.approx(52.8)
+    assert out["nonlinear_critical_speed_bracket_m_s"] == pytest.approx([52.4, 52.8])
+    assert "lost at 52.4 m/s" in " ".join(out["warnings"])
+    # from 53.2 m/s the 8 mm offset lingers near the saddle and decays (to below 0.5 mm within
+    # 60 s): not on a cycle
+    assert main(["bifurcation", "cooperrider", "--speeds", "52.4m/s:53.2m/s:0.4m/s", "--method",
+                 "follow", "--duration", "20s", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["status"] == "no-cycle" and out["branches"][0]["speed_m_s"] == []
+    assert "did not end on a cycle" in " ".join(out["warnings"])
+
+
+@pytest.mark.parametrize("argv, field", [
+    (["--follow-from", "53m/s"], "--follow-from"),
+    (["--method", "follow", "--follow-from", "60m/s"], "--follow-from"),
+    (["--method", "follow", "--disturbances", "2mm,8mm"], "--disturbances"),
+    (["--method", "follow", "--disturbances", "transition"], "--disturbances"),
+    (["--method", "follow", "--irregularity", "half-sine:6mm:20m@50m"], "--irregularity"),
+])
+def test_cli_follow_bad_input(capsys, argv, field):
+    from railhunt.cli import main
+
+    assert main(["bifurcation", "cooperrider", "--speeds", "53m/s:54m/s:0.5m/s"] + argv) == 2
+    cap = capsys.readouterr()
+    assert cap.out == "" and len(cap.err.strip().splitlines()) == 1 and field in cap.err

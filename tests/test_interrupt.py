@@ -105,6 +105,21 @@ def test_cli_continuation_diagram_interrupted_is_written(monkeypatch, capsys, tm
     assert (tmp_path / "c.nc").stat().st_size > 0
 
 
+def test_cli_follow_interrupted_keeps_the_speeds_followed(monkeypatch, capsys):
+    import railhunt.cli.bifurcation as bif
+
+    # the cycle from 8 mm at 54.4 m/s followed down; Ctrl-C after the third speed's run
+    monkeypatch.setattr(bif, "speed_progress", _interrupting_progress(after=2))
+    rc = main(["bifurcation", "cooperrider", "--speeds", "52.4m/s:54.4m/s:0.4m/s", "--method",
+               "follow", "--duration", "20s", "--json"])
+    assert rc == 130
+    out = json.loads(capsys.readouterr().out)
+    assert out["status"] == "interrupted"
+    # the third run finished before its progress call raised: all three are kept
+    assert out["branches"][0]["speed_m_s"] == pytest.approx([53.6, 54.0, 54.4])
+    assert out["followed"]["up"] is None
+
+
 # --- a Ctrl-C that Python reports as another error ------------------------------------------
 # CI (Python 3.11) once saw `railhunt map --resume` exit 1 with a traceback: the SIGINT came
 # while MapStore imported zarr lazily, inside a dataclass field's __set_name__, and Python 3.11

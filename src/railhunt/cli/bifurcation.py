@@ -25,7 +25,7 @@ __all__ = ["register", "run_bifurcation"]
 def run_bifurcation(vehicle, speeds, method="sweep", disturbances="auto", duration=None,
                     discard="10s", out=None, plot=None, resume=None, track_opts: TrackOptions | None = None,
                     progress=True, workers=None, floquet="shooting", scheduler=None,
-                    unstable_branch=False, toward="offset"):
+                    unstable_branch=False, toward="offset", follow_from=None):
     """Compute a bifurcation diagram and return the command's JSON dict.
 
     The sweep's runs are on the track case's steady curve, or on its route from ``s = 0`` when
@@ -35,11 +35,13 @@ def run_bifurcation(vehicle, speeds, method="sweep", disturbances="auto", durati
     sweep (default 15 s) and of the bisection's runs (``--method bisection`` or
     ``unstable_branch``; default 30 s, :func:`railhunt.stability.edge_tracking.saddle_cycle`),
     whose start family is ``toward`` (``"offset"`` or ``"cycle"``: the segment from the
-    equilibrium to the stable cycle, carried down in speed).
+    equilibrium to the stable cycle, carried down in speed). ``--method follow`` follows the
+    stable cycle one disturbance reaches at ``follow_from`` (default: the highest speed) down
+    and up the speed grid, runs of ``duration`` (default 15 s).
     """
     from ..model.assemble import assemble
     from ..stability.bifurcation import (BIFURCATION_METHODS, bifurcation_diagram,
-                                         check_disturbances, disturbance_keys)
+                                         check_disturbances, disturbance_keys, parse_disturbance)
     from ..stability.model_flow import FLOQUET_METHODS
     from ..stability.settings import ContinuationSettings
 
@@ -66,7 +68,14 @@ def run_bifurcation(vehicle, speeds, method="sweep", disturbances="auto", durati
     if toward != "offset" and not (method == "bisection" or unstable_branch):
         raise InputError("--toward", toward, "offset unless --method bisection or "
                          "--unstable-branch (the start family of the bisection)")
+    if follow_from is not None and method != "follow":
+        raise InputError("--follow-from", follow_from, "only with --method follow (the speed "
+                         "where the followed cycle starts)")
     v = Q.speed_range(speeds, "--speeds")
+    v_from = None if follow_from is None else Q.speed(follow_from, "--follow-from")
+    if v_from is not None and not v[0] - 1e-9 <= v_from <= v[-1] + 1e-9:
+        raise InputError("--follow-from", follow_from, f"a speed within --speeds, "
+                         f"{v[0]:g}-{v[-1]:g} m/s")
     auto = str(disturbances).strip().lower() == "auto"
     items = [d.strip() for d in str(disturbances).split(",") if d.strip()]
     if not items:
@@ -88,9 +97,21 @@ def run_bifurcation(vehicle, speeds, method="sweep", disturbances="auto", durati
         from ..stability.bifurcation import default_disturbances
 
         dist = disturbance_keys(default_disturbances(model))
-    if method == "sweep":
+    if method == "follow":
+        if track.irregularity.components:
+            raise InputError("--irregularity", track_opts.irregularity, "none with --method "
+                             "follow (the cycle is followed on the steady curve)")
+        if auto:
+            dist = disturbance_keys([model.default_disturbance()])
+        if len(dist) != 1:
+            raise InputError("--disturbances", disturbances, "one disturbance with --method "
+                             "follow (an offset such as 8mm, or toward-cycle:S)")
+    if method in ("sweep", "follow"):
         with as_option("--disturbances", "disturbances", "disturbance"):
             check_disturbances(model, dist)
+            if method == "follow" and parse_disturbance(dist[0])[0] not in ("offset", "toward-cycle"):
+                raise InputError("--disturbances", dist[0], "an offset (8mm) or toward-cycle:S "
+                                 "with --method follow")
     partial_result(vehicle=model.vehicle.name)
     warnings = steady_curve_warnings(track)
     if method == "sweep":
@@ -118,12 +139,16 @@ def run_bifurcation(vehicle, speeds, method="sweep", disturbances="auto", durati
 
         def on_point(p):
             store.append(p.to_record())
+
+    extra_kw = ({"settings": ContinuationSettings(floquet=floquet)}
+                if method == "continuation" else {})
     total = v.size * len(dist) if method == "sweep" else float(v[0])
     start = None if method == "sweep" else float(v[-1])
     if method == "bisection" and toward == "offset":  # one point per speed, from the lowest up
         total, start = float(v[-1]), float(v[0])
-    extra_kw = ({"settings": ContinuationSettings(floquet=floquet)}
-                if method == "continuation" else {})
+    if method == "follow":  # one step per speed, down from follow_from, then up
+        total, start = v.size + int(v_from is not None and not any(abs(v - v_from) < 1e-9)), None
+        extra_kw["follow_from"] = v_from
     if scheduler is not None:
         extra_kw["scheduler"] = scheduler
     if method == "bisection" or unstable_branch:
@@ -227,7 +252,9 @@ def register(app: typer.Typer) -> None:
         speeds: str = typer.Option(..., "--speeds", help="LO:HI:STEP, e.g. 40m/s:62m/s:2m/s."),
         method: str = typer.Option("sweep", "--method", help="sweep | ramp | continuation | "
                                    "bisection (the unstable cycle between the equilibrium and "
-                                   "the stable cycle, by bisection of the start offset)."),
+                                   "the stable cycle, by bisection of the start offset) | follow "
+                                   "(the stable cycle one disturbance reaches, followed down and "
+                                   "up in speed by runs: where it is lost)."),
         disturbances: str = typer.Option("auto", "--disturbances",
                                          help="Sweep disturbances, comma-separated: initial "
                                          "lateral offsets of the leading wheelset (8mm), "
@@ -238,8 +265,8 @@ def register(app: typer.Typer) -> None:
                                          "toward-cycle:S (start the fraction S of the way from "
                                          "the equilibrium to the stable cycle: finds cycles "
                                          "between the two)."),
-        duration: str = typer.Option(None, "--duration", help="Run length per speed (sweep: "
-                                     "15s) or per bisection run (bisection: 30s)."),
+        duration: str = typer.Option(None, "--duration", help="Run length per speed (sweep, "
+                                     "follow: 15s) or per bisection run (bisection: 30s)."),
         discard: str = typer.Option("10s", "--discard", help="Transient discarded (sweep)."),
         out: str = typer.Option(None, "--out", help="Write the branches (netCDF)."),
         plot: str = typer.Option(None, "--plot", help="Write the diagram (PNG)."),
@@ -263,6 +290,8 @@ def register(app: typer.Typer) -> None:
                                    "segment from the equilibrium to the stable cycle, carried "
                                    "down in speed from the highest: near the fold, where the "
                                    "offset misses the basin boundary)."),
+        follow_from: str = typer.Option(None, "--follow-from", help="Follow: the speed where "
+                                        "the cycle starts (default: the highest of --speeds)."),
         json_out: bool = typer.Option(False, "--json", help="Print one JSON object."),
         wheelset: str = typer.Option(None, "--wheelset", help=WHEELSET_HELP),
         track_opts: TrackOptions = None,
@@ -274,7 +303,8 @@ def register(app: typer.Typer) -> None:
         res = run_bifurcation(vehicle, speeds, method, disturbances, duration, discard, out, plot,
                               resume, track_opts, progress=not json_out, workers=workers,
                               floquet=floquet, scheduler=scheduler,
-                              unstable_branch=unstable_branch, toward=toward)
+                              unstable_branch=unstable_branch, toward=toward,
+                              follow_from=follow_from)
         if json_out:
             for k in ("out", "plot", "plot_floquet"):
                 if k in res:

@@ -19,7 +19,13 @@ Three ways, all returning a :class:`BifurcationDiagram`:
 * ``"bisection"``: the unstable (saddle) cycle between the equilibrium and the stable cycle at
   each speed, by bisection of the start offset and edge tracking, no monodromy matrix
   (:func:`railhunt.stability.edge_tracking.saddle_branch`); the sweep adds the same branch with
-  ``unstable_branch=True``.
+  ``unstable_branch=True``;
+* ``"follow"``: the stable cycle that one disturbance reaches at one speed (``follow_from``),
+  followed down and up the speed grid by constant-speed runs from each speed's end state
+  (:func:`railhunt.stability.edge_tracking.follow_cycle`): the branch of *that* cycle, with
+  the speed where it is lost (decays, jumps to another attractor), no monodromy matrix (so
+  with dry friction too). V_n is the lowest speed of the followed cycle, bracketed by the
+  speed where it was lost.
 
 The linear critical speed (Hopf point of the equilibrium) is added from
 :func:`railhunt.stability.linear.linear_critical_speed`.
@@ -40,7 +46,7 @@ __all__ = ["BifurcationDiagram", "bifurcation_diagram", "sweep_diagram", "BIFURC
            "OBSERVED_LARGEST", "body_amplitudes", "parse_disturbance", "disturbance_keys",
            "check_disturbances", "TOWARD_CYCLE", "NO_CYCLE"]
 
-BIFURCATION_METHODS = ("sweep", "ramp", "continuation", "bisection")
+BIFURCATION_METHODS = ("sweep", "ramp", "continuation", "bisection", "follow")
 OBSERVED_LARGEST = "largest wheelset y"
 
 
@@ -362,12 +368,90 @@ def _add_saddle_branch(diag, model, speeds, bisection, progress):
         diag.status = "interrupted"
 
 
+def _follow_diagram(model, speeds, disturbances, duration, follow_from, vc, observed,
+                    progress) -> BifurcationDiagram:
+    """``method="follow"`` of :func:`bifurcation_diagram`."""
+    from .. import quantities as Q
+    from .edge_tracking import follow_cycle, segment_start
+
+    items = [model.default_disturbance()] if disturbances is None else list(
+        np.atleast_1d(np.asarray(disturbances, dtype=object)))
+    if len(items) != 1:
+        raise InputError("disturbances", [str(d) for d in items], "one disturbance (the start "
+                         "of the cycle to follow): an offset (8mm) or toward-cycle:S")
+    kind, value = parse_disturbance(items[0])
+    if kind not in ("offset", TOWARD_CYCLE):
+        raise InputError("disturbances", str(items[0]), "an offset (8mm) or toward-cycle:S (the "
+                         "cycle is followed on the steady track case)")
+    check_disturbances(model, items)
+    if model.on_route or model.track.irregularity.components:
+        raise InputError("track", "with an irregularity", "a track case without an "
+                         "irregularity (the followed cycle is one of the steady curve's flow)")
+    v0 = float(speeds[-1]) if follow_from is None else Q.speed(follow_from, "follow_from")
+    if not speeds[0] - 1e-9 <= v0 <= speeds[-1] + 1e-9:
+        raise InputError("follow_from", v0, f"a speed within the range, {speeds[0]:g}-"
+                         f"{speeds[-1]:g} m/s")
+    m0 = model.copy().set_speed(v0)
+    dist_label = f"{value * 1e3:g} mm" if kind == "offset" else str(items[0]).strip()
+    if kind == TOWARD_CYCLE:
+        x0, info = segment_start(m0, value, settle=duration)
+        if x0 is None:
+            diag = BifurcationDiagram([], vc, float("nan"), "follow", observed, None, NO_CYCLE,
+                                      [f"no stable cycle at {v0:g} m/s to start toward: "
+                                       + info["reason"]])
+            diag.extra["followed"] = {"from_m_s": v0, "disturbance": dist_label}
+            return diag
+    else:
+        x0 = m0.initial_state(value)
+    down_v = [v0] + [float(v) for v in speeds[::-1] if v < v0 - 1e-9]
+    up_v = [float(v) for v in speeds if v > v0 + 1e-9]
+    kw = dict(settle=duration, progress=progress)
+    dn = follow_cycle(model, x0, down_v, **kw)
+    up = None
+    if up_v and dn.speeds and dn.status != "interrupted":
+        # from the cycle's state at v0, run there once more (the first run of a follow is its
+        # start, checked for settling; each later one against the speed before)
+        up = follow_cycle(model, dn.states[0], [v0] + up_v, **kw)
+    runs = [(v, a, o, f, w) for r, skip in ((dn, 0), (up, 1)) if r is not None
+            for v, a, o, f, w in list(zip(r.speeds, r.amplitudes, r.observed, r.frequencies,
+                                          r.wheelset_amplitudes))[skip:]]
+    runs.sort(key=lambda t: t[0])
+    branch = {"label": f"stable cycle followed from {v0:g} m/s ({dist_label})",
+              "speed_m_s": [r[0] for r in runs], "amplitude_m": [r[1] for r in runs],
+              "stable": [True] * len(runs), "observed": [r[2] for r in runs],
+              "frequency_hz": [r[3] for r in runs],
+              "carried_by": [carrying_bodies(r[4]) for r in runs]}
+    warnings, status, vn, bound, bracket = [], "ok", float("nan"), float("nan"), None
+    if dn.status == "interrupted" or (up is not None and up.status == "interrupted"):
+        status = "interrupted"
+    elif not dn.speeds:
+        status = NO_CYCLE
+        warnings.append(f"the start ({dist_label}) at {v0:g} m/s did not end on a cycle: {dn.reason}")
+    elif dn.status == "lost":
+        vn, bracket = dn.speeds[-1], [dn.lost_at, dn.speeds[-1]]
+        warnings.append(f"followed down to {dn.speeds[-1]:g} m/s, lost at {dn.lost_at:g} m/s: "
+                        f"{dn.reason}")
+    else:
+        status, bound = "bound", float(speeds[0])
+        warnings.append(f"the cycle lives down to the lowest speed of the range ({speeds[0]:g} "
+                        "m/s): its fold is at or below it (an upper bound); extend the range down")
+    if up is not None and up.status == "lost":
+        warnings.append(f"followed up to {up.speeds[-1] if up.speeds else v0:g} m/s, lost at "
+                        f"{up.lost_at:g} m/s: {up.reason}")
+    extra = {"followed": {"from_m_s": v0, "disturbance": dist_label, "down": dn.to_json(),
+                          "up": up.to_json() if up is not None else None},
+             "nonlinear_critical_speed_bracket_m_s": bracket}
+    return BifurcationDiagram([branch], vc, vn, "follow", observed, (dn, up), status, warnings,
+                              bound, extra)
+
+
 def bifurcation_diagram(model, speeds, *, method: str = "sweep", disturbances=None,
                         duration: float = 15.0, discard: float = 10.0,
                         max_duration: float | None = None, linear: bool = True,
                         on_point=None, done=None, progress=None, workers: int | None = 1,
                         scheduler=None, settings=None, x0=None, unstable_branch: bool = False,
-                        bisection=None, **changes) -> BifurcationDiagram:
+                        bisection=None, follow_from: float | None = None,
+                        **changes) -> BifurcationDiagram:
     """Bifurcation diagram of a compiled model.
 
     Parameters
@@ -376,7 +460,7 @@ def bifurcation_diagram(model, speeds, *, method: str = "sweep", disturbances=No
     speeds : array_like [m/s]
         Speeds of the sweep; for ``ramp`` and ``continuation`` their range (max: start speed,
         min: lowest speed).
-    method : {"sweep", "ramp", "continuation", "bisection"}
+    method : {"sweep", "ramp", "continuation", "bisection", "follow"}
     disturbances : sequence of float [m] or str
         Disturbances of the sweep's runs (:func:`parse_disturbance`): initial lateral offsets of
         the leading wheelset, irregularities such as ``"half-sine:6mm:20m@50m"``,
@@ -420,6 +504,12 @@ def bifurcation_diagram(model, speeds, *, method: str = "sweep", disturbances=No
         Bisection (method ``"bisection"`` or ``unstable_branch``): keyword arguments of
         :func:`railhunt.stability.edge_tracking.saddle_cycle` (``duration``, ``tol``,
         ``refinements``, ...).
+    follow_from : float or None [m/s]
+        Follow: the speed where the disturbance (one: an offset about the centred state, as the
+        sweep's, or ``toward-cycle:S``; None: the model's default offset) starts the cycle,
+        within the range (None: the highest speed); the cycle is followed from there down and
+        up the grid ``speeds``, runs of ``duration`` (extended up to three times while they
+        change).
     **changes
         Ramp or continuation: fields of those settings to change (``threshold=1e-4``,
         ``floquet="auto"``, ...).
@@ -435,7 +525,9 @@ def bifurcation_diagram(model, speeds, *, method: str = "sweep", disturbances=No
     if unstable_branch and method != "sweep":
         raise InputError("unstable_branch", unstable_branch, "only with the sweep (method "
                          "'bisection' gives the unstable branch alone)")
-    if method in ("sweep", "bisection") and (settings is not None or changes):
+    if follow_from is not None and method != "follow":
+        raise InputError("follow_from", follow_from, "only with method 'follow'")
+    if method in ("sweep", "bisection", "follow") and (settings is not None or changes):
         raise InputError("settings", settings if settings is not None else sorted(changes)[0],
                          "none for the sweep (its settings are duration, discard and "
                          "disturbances); ramp and continuation settings with those methods")
@@ -451,8 +543,9 @@ def bifurcation_diagram(model, speeds, *, method: str = "sweep", disturbances=No
         raise InputError("speeds", speeds.tolist(), "at least one speed in m/s")
     for v in (speeds[0], speeds[-1]):
         Q.speed(float(v), "speeds")
-    if method == "sweep":
+    if method in ("sweep", "follow"):
         duration = Q.duration(duration, "duration")
+    if method == "sweep":
         discard = Q.transient(discard, duration, "discard")
     vc = float("nan")
     if linear:
@@ -499,6 +592,9 @@ def bifurcation_diagram(model, speeds, *, method: str = "sweep", disturbances=No
             below = speeds[speeds < vc] if np.isfinite(vc) else speeds
             _add_saddle_branch(diag, model, below, bisection, progress)
         return diag
+    if method == "follow":
+        return _follow_diagram(model, speeds, disturbances, duration, follow_from, vc, observed,
+                               progress)
     if method == "bisection":
         diag = BifurcationDiagram([], vc, float("nan"), method, observed, None, "ok", [])
         _add_saddle_branch(diag, model, speeds, bisection, progress)

@@ -66,8 +66,8 @@ from ..errors import INTERRUPTS, InputError, reraise_unless_interrupt
 
 __all__ = ["EdgeRun", "SaddleCycle", "edge_bisection", "lingering_window", "saddle_cycle_of_flow",
            "saddle_cycle_toward_cycle", "cycle_phase_states", "stable_cycle_run", "saddle_cycle",
-           "saddle_branch", "saddle_branch_dict", "rest_state", "segment_start", "OUTCOMES",
-           "FAMILIES"]
+           "saddle_branch", "saddle_branch_dict", "rest_state", "segment_start", "follow_cycle",
+           "FollowedCycle", "OUTCOMES", "FAMILIES"]
 
 #: start families of :func:`saddle_cycle` (``toward``)
 FAMILIES = ("offset", "cycle")
@@ -1086,6 +1086,183 @@ def stable_cycle_run(model, speed: float, *, x0=None, x0_speed: float | None = N
         return None, info
     out = carry(float(v), tr)
     return out, info
+
+
+@dataclass
+class FollowedCycle:
+    """A stable cycle followed in speed by simulation (:func:`follow_cycle`).
+
+    Attributes
+    ----------
+    speeds : list of float [m/s]
+        The speeds where the cycle was found, in the order followed.
+    amplitudes : list of float [m]
+        Half peak-to-peak of the wheelset that moves most over each run's last quarter (the
+        bifurcation diagrams' quantity).
+    observed : list of str
+        That wheelset at each speed.
+    frequencies : list of float [Hz]
+        Mean spacing of the observed maxima over the last quarter, inverted.
+    wheelset_amplitudes : list of dict
+        Every wheelset's half peak-to-peak [m] at each speed (which bogie carries the cycle).
+    settled : list of bool
+        Whether each run had settled at its end (a run near a fold may still relax slowly).
+    status : str
+        ``"ok"`` (followed over every speed asked), ``"lost"`` (at ``lost_at``: ``reason``),
+        ``"no-cycle"`` (the start did not end on a cycle) or ``"interrupted"``.
+    lost_at : float [m/s]
+        The first speed where the cycle was not found (NaN when followed to the end).
+    reason : str
+        Why it was lost: decayed to rest, jumped to another attractor (with the amplitude it
+        ended at), or the run failed.
+    end_state : numpy.ndarray or None
+        The last state on the cycle (to follow it on).
+    states : list of numpy.ndarray
+        Each speed's last state (on the cycle at that speed).
+    wall_time : float [s]
+    """
+
+    speeds: list = field(default_factory=list)
+    amplitudes: list = field(default_factory=list)
+    observed: list = field(default_factory=list)
+    frequencies: list = field(default_factory=list)
+    wheelset_amplitudes: list = field(default_factory=list)
+    settled: list = field(default_factory=list)
+    status: str = "ok"
+    lost_at: float = float("nan")
+    reason: str = ""
+    end_state: np.ndarray | None = field(default=None, repr=False)
+    states: list = field(default_factory=list, repr=False)
+    wall_time: float = 0.0
+
+    def to_json(self) -> dict:
+        """Plain dict (speeds in m/s, amplitudes in m)."""
+        return {"speed_m_s": [float(v) for v in self.speeds],
+                "amplitude_m": [float(a) for a in self.amplitudes],
+                "observed": list(self.observed),
+                "frequency_hz": [float(f) for f in self.frequencies],
+                "wheelset_amplitude_m": [{k: float(v) for k, v in d.items()}
+                                         for d in self.wheelset_amplitudes],
+                "settled": [bool(x) for x in self.settled], "status": self.status,
+                "lost_at_m_s": float(self.lost_at), "reason": self.reason,
+                "wall_time_s": float(self.wall_time)}
+
+
+def follow_cycle(model, x0, speeds, *, settle: float = 15.0, max_change: float = 0.25,
+                 threshold: float = 5e-4, rtol: float = 1e-8, atol: float = 1e-11,
+                 progress: Callable | None = None) -> FollowedCycle:
+    """Follow a stable hunting cycle in speed by simulation: natural-parameter continuation
+    with a run as the corrector (the speed-reducing method in steps, Polach's and True's
+    constant-speed runs from the previous speed's end state).
+
+    Continuation of periodic orbits with a monodromy matrix
+    (:mod:`railhunt.stability.cycle_continuation`) follows a cycle past its folds, stable or
+    not, but needs a flow smooth enough for the monodromy matrix (not the dry friction of a
+    three-piece bogie); this follows only the stable part, by simulation, and so works with
+    any flow. At ``speeds[0]`` the run starts from ``x0``; at each next speed from the previous
+    run's end state. Each run lasts ``settle`` [s], extended up to three times while its
+    envelope still changes. The start must settle on a cycle (a run from ``x0`` still decaying
+    at the end of its budget is not on one: near the saddle a start lingers and decays slowly).
+    The cycle is **lost** at the first speed where the run fails
+    (derails, diverges), ends below ``threshold`` (decayed to rest), or ends with an amplitude
+    that differs from the previous speed's by more than ``max_change`` of it: settled, it
+    jumped to another attractor (from seed 000's small ring to the large one, say); still
+    changing, it is leaving the cycle (just past a fold the motion lingers near the cycle's
+    ghost and decays slowly). The cycle's last speed lies within one step of the fold. A
+    switch to another attractor of about the same amplitude (the other bogie, say) is not
+    seen: ``observed`` and ``wheelset_amplitudes`` show which wheelset carries it.
+
+    Parameters
+    ----------
+    model : railhunt.model.Model
+        On its steady track case.
+    x0 : array_like
+        A state on (or near) the cycle at ``speeds[0]`` (e.g. from
+        :func:`segment_start`, :func:`stable_cycle_run`, or a sweep run's end).
+    speeds : array_like [m/s]
+        The speeds to follow it over, in order (up or down; steps small enough that the
+        cycle's amplitude changes by much less than ``max_change`` per step).
+    settle : float [s]
+        Run length.
+    max_change : float [-]
+        Largest relative change of the amplitude from one speed to the next on one cycle.
+    threshold : float [m]
+        Half peak-to-peak below which a run has decayed to rest (0.5 mm: half the ramp's
+        hunting threshold; a dry-friction wagon's rest state keeps a residual of up to 0.2 mm).
+    rtol, atol : float
+        Integrator tolerances.
+    progress : callable or None
+        Called with each speed [m/s] once its run is done.
+
+    Returns
+    -------
+    FollowedCycle
+    """
+    from .. import quantities as Q
+
+    speeds = [Q.speed(float(v), "speeds") for v in np.atleast_1d(np.asarray(speeds, float))]
+    if not speeds:
+        raise InputError("speeds", speeds, "at least one speed in m/s")
+    if not 0.0 < max_change < 1.0:
+        raise InputError("max_change", max_change, "a relative change between 0 and 1")
+    if not threshold > 0.0:
+        raise InputError("threshold", threshold, "a positive amplitude in m")
+    settle = Q.duration(settle, "settle")
+    if getattr(model, "on_route", False):
+        raise InputError("model", "on a route", "a model on its steady track case (the cycle is "
+                         "a periodic orbit of the autonomous flow)")
+    t_start = time.perf_counter()
+    m = model.copy()
+    observe = _largest_wheelset_signal(m)
+    wheelsets = {w: m.layout.index(f"{w}.y") for w in m.wheelset_names if f"{w}.y" in m.layout}
+    out = FollowedCycle()
+    x = np.asarray(x0, float)
+    try:
+        for k, v in enumerate(speeds):
+            mv = m.copy().set_speed(v)
+            tr, _ = _on_cycle_run(_model_flow(mv, rtol, atol), x, observe, settle, 3.0 * settle,
+                                  threshold)
+            a = float(tr.end_amplitude)
+            why = ""
+            decaying = not tr.settled_end and tr.sign < 0
+            if tr.status != "ok":
+                why = f"the run ended {tr.status}"
+            elif not (np.isfinite(a) and a > threshold):
+                why = "decayed to rest"
+            elif decaying and not out.amplitudes:
+                why = (f"still decaying at the end of {tr.t[-1] - tr.t[0]:.0f} s ({a * 1e3:.3g} "
+                       "mm): not on a cycle")
+            elif out.amplitudes and abs(a - out.amplitudes[-1]) > max_change * out.amplitudes[-1]:
+                was = f"{out.amplitudes[-1] * 1e3:.3g} mm at {out.speeds[-1]:g} m/s"
+                why = (f"jumped to another attractor ({a * 1e3:.3g} mm against {was})"
+                       if tr.settled_end else
+                       f"left the cycle: still {'decaying' if a < out.amplitudes[-1] else 'growing'}"
+                       f" at the end of {tr.t[-1] - tr.t[0]:.0f} s ({a * 1e3:.3g} mm against {was})")
+            if why:
+                out.status = "lost" if out.speeds else "no-cycle"
+                out.lost_at, out.reason = float(v), why
+                break
+            keep = tr.t >= tr.t[-1] - 0.25 * (tr.t[-1] - tr.t[0])
+            amps = {w: 0.5 * float(np.ptp(tr.X[keep, i])) for w, i in wheelsets.items()}
+            y = observe(tr.X[keep])
+            tm, _ = _envelope(tr.t[keep], y, 0.05 * max(float(np.ptp(y)), 1e-300))
+            out.speeds.append(float(v))
+            out.amplitudes.append(a)
+            out.observed.append(max(amps, key=amps.get) if amps else "")
+            out.frequencies.append(float((tm.size - 1) / (tm[-1] - tm[0])) if tm.size >= 2
+                                   else float("nan"))
+            out.wheelset_amplitudes.append(amps)
+            out.settled.append(bool(tr.settled_end))
+            out.end_state = tr.X[-1].copy()
+            out.states.append(out.end_state)
+            x = tr.X[-1]
+            if progress is not None:
+                progress(float(v))
+    except INTERRUPTS as exc:  # Ctrl-C: the speeds followed so far
+        reraise_unless_interrupt(exc)
+        out.status = "interrupted"
+    out.wall_time = time.perf_counter() - t_start
+    return out
 
 
 def rest_state(model) -> np.ndarray:
