@@ -679,10 +679,11 @@ def rows(st, res) -> None:
                source=f"{src}, Figs. 12-13 (read as two coexisting attractors)",
                reason="a count", method="runs clustered by amplitude and offset "
                "(railhunt.stability.sweep.attractor_branches)",
-               expect_difference="every start of this sweep is an offset about the centred "
-               "state: each ends on the rest state or on the large cycle; the smaller cycle's "
-               "basin lies between the two (the sweep with a start toward the stable cycle, "
-               "below, finds both; docs/heavy-haul.md)")
+               expect_difference="at each speed these offsets about the centred state reach "
+               "one attractor: at 70 km/h 0 and 4 mm the small cycle (the sweep's second branch), "
+               "none the large one, which lives there too (the 12 mm offset of the fold sweeps "
+               "and of the sweep toward the cycle below reaches it: both rows find two; "
+               "docs/heavy-haul.md)")
     regimes = sorted({p["regime"] for p in sw["points"]})
     st.value("sweep: regimes seen", ", ".join(regimes), note="stick-slip of the wedges does not "
              "appear as a regime of its own (slip-only friction)")

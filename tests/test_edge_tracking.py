@@ -544,7 +544,15 @@ def test_follow_cycle_down_to_the_fold_of_the_continued_branch(cooperrider, cont
     fc = follow_cycle(cooperrider, run.X[-1], speeds, settle=20.0)
     assert fc.status == "lost" and fc.speeds == list(speeds[:len(fc.speeds)])
     # the last speed on the cycle lies above the fold, the first without it at most one step
-    # below (margin 0.02 m/s: the continuation's fold is located to about 0.01 m/s)
+    # below (margin 0.02 m/s: the continuation's fold is located to about 0.01 m/s); measured
+    # 52.6 m/s against the fold at 52.583 m/s
+    validation.check("nonlinear stability", "cooperrider: lowest speed of the stable cycle "
+                     "followed down in 0.1 m/s steps, against the continuation's fold",
+                     fc.speeds[-1], vn, abs=0.12, unit="m/s", method="follow_cycle (runs of "
+                     "20 s from each speed's end state)", source="second method: pseudo-"
+                     "arclength continuation with Floquet multipliers (continuation_critical_"
+                     "speed), its fold", reason="one speed step (0.1 m/s) plus the fold's "
+                     "location (0.02 m/s)")
     assert fc.speeds[-1] > vn - 0.02 and fc.lost_at < vn + 0.02
     assert fc.lost_at == pytest.approx(fc.speeds[-1] - 0.1)
     assert "rest" in fc.reason or "decaying" in fc.reason
@@ -559,6 +567,16 @@ def test_follow_cycle_down_to_the_fold_of_the_continued_branch(cooperrider, cont
             # the stable branch is flat away from the fold (9.6-10 mm); 2 %: a half peak-to-peak
             # over 5 s of a 20 s run against the orbit's, measured within 0.12 %
             assert amp == pytest.approx(a_c, rel=0.02), speed
+            if abs(speed - 53.5) < 1e-9:
+                validation.check("nonlinear stability", "cooperrider: stable cycle at 53.5 m/s "
+                                 "followed down from 54.2 m/s, against the continued stable "
+                                 "branch", amp, a_c, rel=0.02, unit="m",
+                                 method="follow_cycle (runs of 20 s from each speed's end state)",
+                                 source="second method: pseudo-arclength continuation with "
+                                 "Floquet multipliers (continuation_critical_speed), "
+                                 "interpolated", reason="half peak-to-peak over a run's last "
+                                 "5 s against the orbit's (measured within 0.12 % at every "
+                                 "speed), x 15")
     assert all(o.startswith("wheelset") for o in fc.observed)
     assert fc.to_json()["lost_at_m_s"] == fc.lost_at
 
