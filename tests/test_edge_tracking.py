@@ -641,6 +641,11 @@ def test_cli_follow_json(capsys):
     out = json.loads(capsys.readouterr().out)
     assert out["status"] == "no-cycle" and out["branches"][0]["speed_m_s"] == []
     assert "did not end on a cycle" in " ".join(out["warnings"])
+    # the text output names what the follow's speed is: the followed cycle's lowest, not V_n
+    assert main(["bifurcation", "cooperrider", "--speeds", "52.4m/s:54.4m/s:0.4m/s", "--method",
+                 "follow", "--duration", "20s"]) == 0
+    text = capsys.readouterr().out
+    assert "lowest speed of the followed cycle (other cycles may live lower) 52.80 m/s" in text
 
 
 @pytest.mark.parametrize("argv, field", [

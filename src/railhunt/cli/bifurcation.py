@@ -318,7 +318,9 @@ def register(app: typer.Typer) -> None:
         bound = res.get("nonlinear_critical_speed_upper_bound_m_s")
         vn_text = (fmt(vn) if vn is not None and vn == vn else
                    f"at or below {fmt(bound)} (a bound)" if bound is not None else "not found")
-        typer.echo(f"{res['vehicle']} ({method}): nonlinear critical speed {vn_text}, "
+        what = ("lowest speed of the followed cycle (other cycles may live lower)"
+                if method == "follow" else "nonlinear critical speed")
+        typer.echo(f"{res['vehicle']} ({method}): {what} {vn_text}, "
                    f"linear critical speed {fmt(vc)}")
         for b in res["branches"]:
             if not b["speed_m_s"]:

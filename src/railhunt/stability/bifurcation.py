@@ -62,14 +62,17 @@ class BifurcationDiagram:
         ``period_s``, ``carried_by`` (bodies whose lateral amplitude exceeds 20 % of the largest).
     linear_critical_speed : float [m/s]
     nonlinear_critical_speed : float [m/s]
-        V_n (NaN when the method gives only a bound or nothing).
+        V_n (NaN when the method gives only a bound or nothing); ``"follow"``: the lowest speed
+        of the followed cycle (other cycles may live lower).
     method : str
     observed : str
         Name of the observed state: a wheelset's ``y``, or ``OBSERVED_LARGEST`` (sweep and
         continuation of a vehicle with several wheelsets: per point, the wheelset that moves
         most).
     data : object
-        The underlying result (sweep Dataset, ramp result or orbit branch).
+        The underlying result (sweep Dataset, ramp result, orbit branch, or the pair of
+        :class:`railhunt.stability.edge_tracking.FollowedCycle` down and up, the second None
+        when not followed up).
     status : str
         ``"ok"``, ``"bound"`` (V_n only bounded from above: ``bound``), ``"no-hunting"``, or
         the method's own status (``"no fold found (...)"``, ``"interrupted"``, ...).
