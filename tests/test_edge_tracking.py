@@ -579,6 +579,7 @@ def test_follow_cycle_down_to_the_fold_of_the_continued_branch(cooperrider, cont
                                  "speed), x 15")
     assert all(o.startswith("wheelset") for o in fc.observed)
     assert fc.to_json()["lost_at_m_s"] == fc.lost_at
+    assert len(fc.states) == len(fc.speeds) and fc.end_state is fc.states[-1]
 
 
 def test_follow_cycle_bad_input(cooperrider):
@@ -593,6 +594,7 @@ def test_follow_cycle_bad_input(cooperrider):
         assert exc.value.field == field
     fc = follow_cycle(cooperrider, x0, [53.0, 52.9], settle=5.0)
     assert fc.status == "no-cycle" and fc.speeds == [] and fc.lost_at == 53.0
+    assert fc.end_state is None
 
 
 def test_follow_diagram_from_a_start_toward_the_cycle(cooperrider, continued_branch):

@@ -1115,10 +1115,9 @@ class FollowedCycle:
     reason : str
         Why it was lost: decayed to rest, jumped to another attractor (with the amplitude it
         ended at), or the run failed.
-    end_state : numpy.ndarray or None
-        The last state on the cycle (to follow it on).
     states : list of numpy.ndarray
-        Each speed's last state (on the cycle at that speed).
+        Each speed's last state (on the cycle at that speed); :attr:`end_state` is the last
+        of them (to follow it on), None when there is none.
     wall_time : float [s]
     """
 
@@ -1131,9 +1130,13 @@ class FollowedCycle:
     status: str = "ok"
     lost_at: float = float("nan")
     reason: str = ""
-    end_state: np.ndarray | None = field(default=None, repr=False)
     states: list = field(default_factory=list, repr=False)
     wall_time: float = 0.0
+
+    @property
+    def end_state(self) -> np.ndarray | None:
+        """The last state on the cycle (None when the start did not reach one)."""
+        return self.states[-1] if self.states else None
 
     def to_json(self) -> dict:
         """Plain dict (speeds in m/s, amplitudes in m)."""
@@ -1253,8 +1256,7 @@ def follow_cycle(model, x0, speeds, *, settle: float = 15.0, max_change: float =
                                    else float("nan"))
             out.wheelset_amplitudes.append(amps)
             out.settled.append(bool(tr.settled_end))
-            out.end_state = tr.X[-1].copy()
-            out.states.append(out.end_state)
+            out.states.append(tr.X[-1].copy())
             x = tr.X[-1]
             if progress is not None:
                 progress(float(v))
@@ -1285,8 +1287,8 @@ def segment_start(model, fraction: float, *, settle: float = 8.0, rtol: float = 
     """A start state on the segment from the equilibrium to the stable hunting cycle:
     ``x(s) = x_e + s (x_c - x_e)`` (the family of ``saddle_cycle(toward="cycle")``), for a
     sweep run that is to reach the attractors *between* the rest state and the stable cycle
-    (seed 000's "small ring" beside the "large ring": from offsets about the rest state every
-    run ends on the rest state or on the large cycle).
+    (seed 000's "small ring" beside the "large ring", whose basin offsets about the rest state
+    reach only by chance).
 
     ``x_e`` is :func:`rest_state`; ``x_c`` the last state of :func:`stable_cycle_run` at the
     model's speed from the default offset about ``x_e`` (the cycle found up to 17 % faster and
