@@ -892,13 +892,12 @@ def follow_rows(st, res) -> None:
                  "speed", f"{amps[0] * 1e3:.2f} to {amps[-1] * 1e3:.2f} mm", method=how,
                  note="wheelsets: " + ", ".join(sorted(set(b.get("observed", [])))))
     if "large" in spans:
-        f = _nan_tree(res["follow_large"])
-        step = 0.5
+        step = FOLLOW_LARGE[0][1] - FOLLOW_LARGE[0][0]
         st.compare("large cycle followed down: its lowest speed against the speed-reducing V_n",
                    spans["large"][0], vn, abs=step + 0.002 * vn, unit="km/h",
                    source="railhunt's speed-reducing method (a second method)",
                    reason=f"one grid step ({step:g} km/h) plus the speed-reducing refinement's "
-                   "bracket (0.2 %)", method="follow_cycle down in 0.5 km/h steps")
+                   "bracket (0.2 %)", method=f"follow_cycle down in {step:g} km/h steps")
     if "large" in spans and "small" in spans:
         lo, hi = max(spans["large"][0], spans["small"][0]), min(spans["large"][1], spans["small"][1])
         st.value("speeds where the small and the large cycle coexist (both followed)",

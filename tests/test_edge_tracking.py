@@ -377,8 +377,18 @@ def test_cli_bisection_json_and_plot(capsys, tmp_path):
     (["--method", "edge"], "--method"),
     (["--method", "bisection", "--toward", "orbit"], "--toward"),
     (["--method", "ramp", "--toward", "cycle"], "--toward"),
+    # the sweep's start toward the stable cycle
+    (["--disturbances", "8mm,toward-cycle:2"], "--disturbances"),
+    (["--disturbances", "toward-cycle:0.5", "--irregularity", "half-sine:6mm:20m@50m"],
+     "--disturbances"),
+    # --method follow
+    (["--follow-from", "53m/s"], "--follow-from"),
+    (["--method", "follow", "--follow-from", "60m/s"], "--follow-from"),
+    (["--method", "follow", "--disturbances", "2mm,8mm"], "--disturbances"),
+    (["--method", "follow", "--disturbances", "transition"], "--disturbances"),
+    (["--method", "follow", "--irregularity", "half-sine:6mm:20m@50m"], "--irregularity"),
 ])
-def test_cli_bisection_bad_input(capsys, argv, field):
+def test_cli_bifurcation_bad_input(capsys, argv, field):
     from railhunt.cli import main
 
     assert main(["bifurcation", "cooperrider", "--speeds", "53m/s:54m/s:0.5m/s"] + argv) == 2
@@ -503,19 +513,6 @@ def test_segment_start_bad_fraction(cooperrider):
     assert exc.value.field == "fraction"
 
 
-@pytest.mark.parametrize("extra, field", [
-    (["--disturbances", "8mm,toward-cycle:2"], "--disturbances"),
-    (["--disturbances", "toward-cycle:0.5", "--irregularity", "half-sine:6mm:20m@50m"],
-     "--disturbances"),
-])
-def test_cli_toward_cycle_bad_input(capsys, extra, field):
-    from railhunt.cli import main
-
-    assert main(["bifurcation", "cooperrider", "--speeds", "53m/s:54m/s:0.5m/s"] + extra) == 2
-    cap = capsys.readouterr()
-    assert cap.out == "" and len(cap.err.strip().splitlines()) == 1 and field in cap.err
-
-
 def test_cli_sweep_toward_cycle_json(capsys):
     import json
 
@@ -592,6 +589,14 @@ def test_follow_cycle_bad_input(cooperrider):
         with pytest.raises(InputError) as exc:
             follow_cycle(cooperrider, x0, [53.0], **kw)
         assert exc.value.field == field
+    # the diagram checks its start before anything is computed (API field names)
+    from railhunt.stability.bifurcation import bifurcation_diagram
+
+    for kw, field in (({"disturbances": ["2mm", "8mm"]}, "disturbances"),
+                      ({"follow_from": 60.0}, "follow_from")):
+        with pytest.raises(InputError) as exc:
+            bifurcation_diagram(cooperrider, [53.0, 54.0], method="follow", **kw)
+        assert exc.value.field == field
     fc = follow_cycle(cooperrider, x0, [53.0, 52.9], settle=5.0)
     assert fc.status == "no-cycle" and fc.speeds == [] and fc.lost_at == 53.0
     assert fc.end_state is None
@@ -648,18 +653,3 @@ def test_cli_follow_json(capsys):
                  "follow", "--duration", "20s"]) == 0
     text = capsys.readouterr().out
     assert "lowest speed of the followed cycle (other cycles may live lower) 52.80 m/s" in text
-
-
-@pytest.mark.parametrize("argv, field", [
-    (["--follow-from", "53m/s"], "--follow-from"),
-    (["--method", "follow", "--follow-from", "60m/s"], "--follow-from"),
-    (["--method", "follow", "--disturbances", "2mm,8mm"], "--disturbances"),
-    (["--method", "follow", "--disturbances", "transition"], "--disturbances"),
-    (["--method", "follow", "--irregularity", "half-sine:6mm:20m@50m"], "--irregularity"),
-])
-def test_cli_follow_bad_input(capsys, argv, field):
-    from railhunt.cli import main
-
-    assert main(["bifurcation", "cooperrider", "--speeds", "53m/s:54m/s:0.5m/s"] + argv) == 2
-    cap = capsys.readouterr()
-    assert cap.out == "" and len(cap.err.strip().splitlines()) == 1 and field in cap.err

@@ -41,7 +41,7 @@ def run_bifurcation(vehicle, speeds, method="sweep", disturbances="auto", durati
     """
     from ..model.assemble import assemble
     from ..stability.bifurcation import (BIFURCATION_METHODS, bifurcation_diagram,
-                                         check_disturbances, disturbance_keys, parse_disturbance)
+                                         check_disturbances, disturbance_keys, follow_start)
     from ..stability.model_flow import FLOQUET_METHODS
     from ..stability.settings import ContinuationSettings
 
@@ -73,9 +73,6 @@ def run_bifurcation(vehicle, speeds, method="sweep", disturbances="auto", durati
                          "where the followed cycle starts)")
     v = Q.speed_range(speeds, "--speeds")
     v_from = None if follow_from is None else Q.speed(follow_from, "--follow-from")
-    if v_from is not None and not v[0] - 1e-9 <= v_from <= v[-1] + 1e-9:
-        raise InputError("--follow-from", follow_from, f"a speed within --speeds, "
-                         f"{v[0]:g}-{v[-1]:g} m/s")
     auto = str(disturbances).strip().lower() == "auto"
     items = [d.strip() for d in str(disturbances).split(",") if d.strip()]
     if not items:
@@ -103,15 +100,12 @@ def run_bifurcation(vehicle, speeds, method="sweep", disturbances="auto", durati
                              "follow (the cycle is followed on the steady curve)")
         if auto:
             dist = disturbance_keys([model.default_disturbance()])
-        if len(dist) != 1:
-            raise InputError("--disturbances", disturbances, "one disturbance with --method "
-                             "follow (an offset such as 8mm, or toward-cycle:S)")
-    if method in ("sweep", "follow"):
+        with as_option("--disturbances", "disturbances", "disturbance"), \
+                as_option("--follow-from", "follow_from"):
+            follow_start(model, v, dist, v_from)
+    if method == "sweep":
         with as_option("--disturbances", "disturbances", "disturbance"):
             check_disturbances(model, dist)
-            if method == "follow" and parse_disturbance(dist[0])[0] not in ("offset", "toward-cycle"):
-                raise InputError("--disturbances", dist[0], "an offset (8mm) or toward-cycle:S "
-                                 "with --method follow")
     partial_result(vehicle=model.vehicle.name)
     warnings = steady_curve_warnings(track)
     if method == "sweep":

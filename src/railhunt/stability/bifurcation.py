@@ -44,7 +44,7 @@ from .sweep import NO_CYCLE, _dist_key, carrying_bodies
 
 __all__ = ["BifurcationDiagram", "bifurcation_diagram", "sweep_diagram", "BIFURCATION_METHODS",
            "OBSERVED_LARGEST", "body_amplitudes", "parse_disturbance", "disturbance_keys",
-           "check_disturbances", "TOWARD_CYCLE", "NO_CYCLE"]
+           "check_disturbances", "follow_start", "TOWARD_CYCLE", "NO_CYCLE"]
 
 BIFURCATION_METHODS = ("sweep", "ramp", "continuation", "bisection", "follow")
 OBSERVED_LARGEST = "largest wheelset y"
@@ -371,11 +371,29 @@ def _add_saddle_branch(diag, model, speeds, bisection, progress):
         diag.status = "interrupted"
 
 
-def _follow_diagram(model, speeds, disturbances, duration, follow_from, vc, observed,
-                    progress) -> BifurcationDiagram:
-    """``method="follow"`` of :func:`bifurcation_diagram`."""
+def follow_start(model, speeds, disturbances=None, follow_from=None):
+    """The start of ``method="follow"`` (:func:`bifurcation_diagram`), checked before any run.
+
+    Parameters
+    ----------
+    model : railhunt.model.Model
+        On its steady track case without an irregularity.
+    speeds : array_like [m/s]
+        The speed grid (sorted).
+    disturbances : sequence or None
+        One disturbance: an offset or ``toward-cycle:S`` (:func:`parse_disturbance`); None: the
+        model's default offset.
+    follow_from : float or None [m/s]
+        Within the grid's range (None: its highest speed).
+
+    Returns
+    -------
+    (kind, value, v0, label)
+        The disturbance's kind and value, the start speed [m/s] and the disturbance's label.
+        Raises :class:`railhunt.errors.InputError` (fields ``disturbances``, ``track``,
+        ``follow_from``).
+    """
     from .. import quantities as Q
-    from .edge_tracking import follow_cycle, segment_start
 
     items = [model.default_disturbance()] if disturbances is None else list(
         np.atleast_1d(np.asarray(disturbances, dtype=object)))
@@ -386,16 +404,24 @@ def _follow_diagram(model, speeds, disturbances, duration, follow_from, vc, obse
     if kind not in ("offset", TOWARD_CYCLE):
         raise InputError("disturbances", str(items[0]), "an offset (8mm) or toward-cycle:S (the "
                          "cycle is followed on the steady track case)")
-    check_disturbances(model, items)
     if model.on_route or model.track.irregularity.components:
         raise InputError("track", "with an irregularity", "a track case without an "
                          "irregularity (the followed cycle is one of the steady curve's flow)")
-    v0 = float(speeds[-1]) if follow_from is None else Q.speed(follow_from, "follow_from")
-    if not speeds[0] - 1e-9 <= v0 <= speeds[-1] + 1e-9:
-        raise InputError("follow_from", v0, f"a speed within the range, {speeds[0]:g}-"
-                         f"{speeds[-1]:g} m/s")
+    lo, hi = float(np.min(speeds)), float(np.max(speeds))
+    v0 = hi if follow_from is None else Q.speed(follow_from, "follow_from")
+    if not lo - 1e-9 <= v0 <= hi + 1e-9:
+        raise InputError("follow_from", follow_from, f"a speed within the range, {lo:g}-{hi:g} m/s")
+    label = f"{value * 1e3:g} mm" if kind == "offset" else str(items[0]).strip()
+    return kind, value, v0, label
+
+
+def _follow_diagram(model, speeds, start, duration, vc, observed, progress) -> BifurcationDiagram:
+    """``method="follow"`` of :func:`bifurcation_diagram` from its checked ``start``
+    (:func:`follow_start`)."""
+    from .edge_tracking import follow_cycle, segment_start
+
+    kind, value, v0, dist_label = start
     m0 = model.copy().set_speed(v0)
-    dist_label = f"{value * 1e3:g} mm" if kind == "offset" else str(items[0]).strip()
     if kind == TOWARD_CYCLE:
         x0, info = segment_start(m0, value, settle=duration)
         if x0 is None:
@@ -408,13 +434,15 @@ def _follow_diagram(model, speeds, disturbances, duration, follow_from, vc, obse
         x0 = m0.initial_state(value)
     down_v = [v0] + [float(v) for v in speeds[::-1] if v < v0 - 1e-9]
     up_v = [float(v) for v in speeds if v > v0 + 1e-9]
-    kw = dict(settle=duration, progress=progress)
-    dn = follow_cycle(model, x0, down_v, **kw)
+    dn = follow_cycle(model, x0, down_v, settle=duration, progress=progress)
     up = None
     if up_v and dn.speeds and dn.status != "interrupted":
         # from the cycle's state at v0, run there once more (the first run of a follow is its
-        # start, checked for settling; each later one against the speed before)
-        up = follow_cycle(model, dn.states[0], [v0] + up_v, **kw)
+        # start, checked for settling; each later one against the speed before); progress is
+        # told each grid speed once
+        again = (None if progress is None else
+                 lambda v: None if abs(v - v0) < 1e-9 else progress(v))
+        up = follow_cycle(model, dn.states[0], [v0] + up_v, settle=duration, progress=again)
     runs = [(v, a, o, f, w) for r, skip in ((dn, 0), (up, 1)) if r is not None
             for v, a, o, f, w in list(zip(r.speeds, r.amplitudes, r.observed, r.frequencies,
                                           r.wheelset_amplitudes))[skip:]]
@@ -550,6 +578,8 @@ def bifurcation_diagram(model, speeds, *, method: str = "sweep", disturbances=No
         duration = Q.duration(duration, "duration")
     if method == "sweep":
         discard = Q.transient(discard, duration, "discard")
+    if method == "follow":  # before the linear critical speed: bad input fails at once
+        start = follow_start(model, speeds, disturbances, follow_from)
     vc = float("nan")
     if linear:
         lc = linear_critical_speed(model, v_min=max(0.5, 0.2 * speeds[0]), v_max=max(3 * speeds[-1], 10.0))
@@ -596,8 +626,7 @@ def bifurcation_diagram(model, speeds, *, method: str = "sweep", disturbances=No
             _add_saddle_branch(diag, model, below, bisection, progress)
         return diag
     if method == "follow":
-        return _follow_diagram(model, speeds, disturbances, duration, follow_from, vc, observed,
-                               progress)
+        return _follow_diagram(model, speeds, start, duration, vc, observed, progress)
     if method == "bisection":
         diag = BifurcationDiagram([], vc, float("nan"), method, observed, None, "ok", [])
         _add_saddle_branch(diag, model, speeds, bisection, progress)
